@@ -1,0 +1,1 @@
+# Filter plugins (see the filter-host issue). Empty for now.

@@ -1,0 +1,97 @@
+// aamio — read and write AAM files (text and binary encodings).
+//
+// The one header most users include. The model is in document.h, the
+// diagnostics in diagnostics.h; the OpenMesh bridge is in openmesh.h (a
+// separate library, aamio::openmesh, so the core needs no OpenMesh).
+//
+// Errors on input never throw and never abort: they come back as
+// Diagnostics naming file, line and column. The library never prints.
+#pragma once
+
+#include <aam/diagnostics.h>
+#include <aam/document.h>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#define AAMIO_VERSION_MAJOR 0
+#define AAMIO_VERSION_MINOR 1
+#define AAMIO_VERSION_PATCH 0
+
+namespace aam {
+
+struct ReadOptions {
+  /// Name used in diagnostics (read_file fills it with the path).
+  std::string file_name = "<memory>";
+  /// Turn every warning (stray brace, unknown tag, wrapped group id, ...)
+  /// into an error.
+  bool strict = false;
+};
+
+struct ReadResult {
+  /// Set when the input parsed without errors (warnings allowed).
+  std::optional<Document> document;
+  /// Warnings in file order, then at most one error (the reader stops at the
+  /// first error: later messages would only be consequences of it).
+  std::vector<Diagnostic> diagnostics;
+
+  bool ok() const { return document.has_value(); }
+  /// The error, or nullptr when ok().
+  const Diagnostic* error() const;
+};
+
+/// Parses an AAM file held in memory. The encoding (text or `BINARY`) and the
+/// line-end style are detected from the first line.
+///
+/// Every count is checked against the bytes left before anything is
+/// allocated for it, and every index against the list it addresses, so no
+/// input can make the reader allocate more than a small multiple of its size.
+/// Cost: one pass; about 3x the input size in memory for the document.
+ReadResult read_memory(std::string_view bytes, const ReadOptions& options = {});
+
+/// Reads and parses a file. An unreadable file gives one error diagnostic
+/// with line 0.
+ReadResult read_file(const std::string& path, ReadOptions options = {});
+
+struct WriteOptions {
+  Encoding encoding = Encoding::Text;
+  /// Text only; binary files always use LF (as the real exporters do).
+  LineEnd line_end = LineEnd::CrLf;
+  /// Decimals for every float. -1 (default): the shortest fixed-notation text
+  /// that reads back to the identical float, never exponent notation.
+  /// 4 gives the exporters' style; fewer than 9 may change values.
+  int precision = -1;
+};
+
+/// Writes a document; the output is canonical (tabs, braces on their own
+/// lines, tags in the exporters' order), so writing what was read from a
+/// writer's output gives the same bytes.
+///
+/// Must: every index in the document must be in range (documents from
+/// read_memory always are; check_document tells for others).
+std::string write_string(const Document& doc, const WriteOptions& options = {});
+
+/// Writes to a temporary file next to `path` and renames it into place, so a
+/// failed or interrupted write never leaves a damaged file behind.
+Status write_file(const Document& doc, const std::string& path, const WriteOptions& options = {});
+
+/// Checks the invariants the writer relies on (indices in range, per-frame
+/// vertex counts, texture streams sized like their groups). Returns a
+/// message naming the first violation, or "" when the document is sound.
+std::string check_document(const Document& doc);
+
+/// Reads a whole file into memory. Empty optional and `error` set on failure.
+std::optional<std::string> read_bytes(const std::string& path, std::string* error);
+
+/// Writes bytes through a temporary file in the same directory and an atomic
+/// rename. The temporary is removed on failure.
+Status write_bytes_atomic(const std::string& path, std::string_view bytes);
+
+const char* header_tag(Header header);               ///< "AAM_MESH", ... ("" for None)
+const char* animation_mode_name(AnimationMode mode); ///< "None", "Full", "Keyframe"
+const char* encoding_name(Encoding encoding);        ///< "text", "binary"
+const char* line_end_name(LineEnd line_end);         ///< "crlf", "lf", "cr"
+
+} // namespace aam

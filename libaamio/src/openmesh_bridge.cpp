@@ -1,0 +1,2 @@
+// placeholder: implemented in the OpenMesh bridge work
+#include <aam/openmesh.h>

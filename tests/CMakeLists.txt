@@ -1,0 +1,28 @@
+# GoogleTest suites, one file per source file or feature covered; run by ctest.
+include(GoogleTest)
+
+# The project's shared corpus (real exporter files, raw meshes) lives outside
+# the repository; tests that need it skip with a message when it is absent.
+set(AAM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Directory holding data/aam-real and data/raw (tests skip without it)")
+
+add_subdirectory(support)
+
+# aam_test(NAME SOURCES file... LIBS lib...)
+function(aam_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} aam_testsupport GTest::gtest GTest::gtest_main aam_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name}")
+endfunction()
+
+aam_test(test_float_text SOURCES test_float_text.cpp LIBS aamio)
+aam_test(test_reader_errors SOURCES test_reader_errors.cpp LIBS aamio)
+aam_test(test_roundtrip_generated SOURCES test_roundtrip_generated.cpp LIBS aamio)
+aam_test(test_spec_examples SOURCES test_spec_examples.cpp LIBS aamio)
+aam_test(test_real_files SOURCES test_real_files.cpp LIBS aamio)
+aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_openmesh)
+aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_openmesh)
+aam_test(test_cli SOURCES test_cli.cpp LIBS aamio nlohmann_json::nlohmann_json)
+# The CLI tests run the real binary.
+add_dependencies(test_cli aamopt)
