@@ -17,6 +17,8 @@ function(aam_test name)
 endfunction()
 
 aam_test(test_float_text SOURCES test_float_text.cpp LIBS aamio)
+# float_text.h is internal to libaamio; its test reaches into the sources.
+target_include_directories(test_float_text PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/src)
 aam_test(test_reader_errors SOURCES test_reader_errors.cpp LIBS aamio)
 aam_test(test_roundtrip_generated SOURCES test_roundtrip_generated.cpp LIBS aamio)
 aam_test(test_spec_examples SOURCES test_spec_examples.cpp LIBS aamio)

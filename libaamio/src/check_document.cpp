@@ -4,6 +4,8 @@
 // file XVR would misread.
 #include <aam/aamio.h>
 
+#include <cmath>
+
 namespace aam {
 
 namespace {
@@ -12,11 +14,35 @@ bool has_line_break(const std::string& s) {
   return s.find_first_of("\r\n") != std::string::npos;
 }
 
+/// The reader rejects NaN and infinity, so the writer must not write them.
+bool all_finite(const float* v, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+template <class T> bool all_finite(const std::vector<T>& v) {
+  static_assert(sizeof(T) % sizeof(float) == 0);
+  return all_finite(reinterpret_cast<const float*>(v.data()), v.size() * (sizeof(T) / sizeof(float)));
+}
+bool finite(const std::optional<float>& f) {
+  return !f || std::isfinite(*f);
+}
+bool finite(const std::optional<Color>& c) {
+  return !c || all_finite(&c->r, 3);
+}
+
 std::string check_material(const Material& m, const std::string& path) {
   for (const std::optional<std::string>* s : {&m.name, &m.class_name, &m.shading})
     if (*s && has_line_break(**s)) return path + ": a name or class holds a line break";
+  if (!finite(m.ambient) || !finite(m.diffuse) || !finite(m.specular) || !finite(m.transparency) ||
+      !finite(m.shininess) || !finite(m.wire_size))
+    return path + ": a color or number is not finite";
   for (const TextureSlot* slot : {&m.primary, &m.secondary}) {
     if (slot->flag != Flag::Yes) continue;
+    const Texture& t = slot->texture;
+    for (const std::optional<float>* f : {&t.intensity, &t.u_angle, &t.v_angle, &t.w_angle, &t.u_offset,
+                                          &t.v_offset, &t.u_tiling, &t.v_tiling})
+      if (!finite(*f)) return path + ": a texture number is not finite";
     for (const std::optional<std::string>* s : {&slot->texture.file, &slot->texture.filtering})
       if (*s && has_line_break(**s)) return path + ": a texture field holds a line break";
   }
@@ -49,8 +75,14 @@ std::string check_document(const Document& doc) {
     if (o.frame_positions.size() + 1 != doc.frame_labels.size())
       return p + ": " + std::to_string(o.frame_positions.size() + 1) +
              " frames of positions, the document has " + std::to_string(doc.frame_labels.size());
-    for (const std::vector<Vec3>& f : o.frame_positions)
+    for (const std::vector<Vec3>& f : o.frame_positions) {
       if (f.size() != o.positions.size()) return p + ": a frame has a different vertex count";
+      if (!all_finite(f)) return p + ": a frame position is not finite";
+    }
+    if (!all_finite(o.positions) || !all_finite(o.tex_coords) || (o.colors && !all_finite(*o.colors)))
+      return p + ": a position, texture coordinate or color is not finite";
+    if ((o.pivot && !all_finite(o.pivot->data(), 7)) || (o.transform && !all_finite(o.transform->data(), 15)))
+      return p + ": Piv: or TM: is not finite";
     const size_t nv = o.positions.size(), nt = o.tex_coords.size();
     for (size_t g = 0; g < o.groups.size(); ++g) {
       const Group& grp = o.groups[g];
@@ -71,6 +103,7 @@ std::string check_document(const Document& doc) {
     for (const Track& t : o.tracks) {
       const size_t floats = static_cast<size_t>(track_floats_per_key(t.kind));
       if (t.values.size() != t.frames.size() * floats) return p + ": a track has the wrong number of values";
+      if (!all_finite(t.values)) return p + ": a track value is not finite";
       if (track_has_flag(t.kind) ? t.flags.size() != t.frames.size() : !t.flags.empty())
         return p + ": a track has the wrong number of flags";
     }

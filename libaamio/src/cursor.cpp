@@ -6,22 +6,27 @@
 namespace aam::detail {
 
 Location locate(std::string_view bytes, size_t offset, bool lf_only) {
-  offset = std::min(offset, bytes.size());
-  Location loc;
-  size_t line_start = 0;
-  for (size_t i = 0; i < offset; ++i) {
-    char c = bytes[i];
+  return Locator(bytes, lf_only).at(offset);
+}
+
+Location Locator::at(size_t offset) {
+  offset = std::min(offset, bytes_.size());
+  if (offset < pos_) *this = Locator(bytes_, lf_only_);
+  for (; pos_ < offset; ++pos_) {
+    char c = bytes_[pos_];
     if (c == '\n') {
-      ++loc.line;
-      line_start = i + 1;
-    } else if (c == '\r' && !lf_only) {
+      ++line_;
+      line_start_ = pos_ + 1;
+    } else if (c == '\r' && !lf_only_) {
       // CR LF counts once: the LF that follows ends the line.
-      if (i + 1 < bytes.size() && bytes[i + 1] == '\n') continue;
-      ++loc.line;
-      line_start = i + 1;
+      if (pos_ + 1 < bytes_.size() && bytes_[pos_ + 1] == '\n') continue;
+      ++line_;
+      line_start_ = pos_ + 1;
     }
   }
-  loc.column = static_cast<uint32_t>(offset - line_start + 1);
+  Location loc;
+  loc.line = line_;
+  loc.column = static_cast<uint32_t>(offset - line_start_ + 1);
   return loc;
 }
 

@@ -114,6 +114,22 @@ struct Location {
 };
 Location locate(std::string_view bytes, size_t offset, bool lf_only);
 
+/// locate() for many offsets: one forward scan for offsets in increasing
+/// order (calling locate() for each rescans from the start, quadratic in a
+/// file with one warning per line). A smaller offset restarts the scan.
+class Locator {
+public:
+  Locator(std::string_view bytes, bool lf_only) : bytes_(bytes), lf_only_(lf_only) {}
+  Location at(size_t offset);
+
+private:
+  std::string_view bytes_;
+  bool lf_only_;
+  size_t pos_ = 0; ///< bytes before pos_ are counted in line_ / line_start_
+  size_t line_start_ = 0;
+  uint32_t line_ = 1;
+};
+
 /// A short printable description of what is at `p`: the token (at most 40
 /// bytes, non-printable bytes as \xNN), or "end of line" / "end of file".
 std::string describe_at(const char* p, const char* end);

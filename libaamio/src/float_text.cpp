@@ -18,6 +18,7 @@
 // compares it with from_chars on millions of values.
 #include "float_text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -41,6 +42,21 @@ const char* slow_parse_float(const char* p, const char* end, float* out, bool* o
   }
   auto result = std::from_chars(p, end, *out);
   if (result.ec == std::errc::result_out_of_range) {
+    // strtod semantics, which AAM.md promises: a value too small for a float
+    // underflows to zero or a subnormal (accepted); too large is an error.
+    double wide = 0;
+    auto w = std::from_chars(p, result.ptr, wide);
+    if (w.ec == std::errc() && std::fabs(wide) < 1.0) {
+      *out = static_cast<float>(wide);
+      return result.ptr;
+    }
+    if (w.ec == std::errc::result_out_of_range) {
+      const char* e = std::find_if(p, result.ptr, [](char c) { return c == 'e' || c == 'E'; });
+      if (e + 1 < result.ptr && e[1] == '-') { // below even double's range
+        *out = *p == '-' ? -0.0f : 0.0f;
+        return result.ptr;
+      }
+    }
     *out_of_range = true;
     return nullptr;
   }
@@ -122,6 +138,11 @@ const char* parse_int(const char* p, const char* end, int64_t* out, bool* out_of
 }
 
 char* format_float(char* buf, float value, int precision) {
+  // -FLT_MAX takes 41 characters before its decimals, so more than
+  // kMaxPrecision decimals may not fit the 64 bytes: to_chars then failed,
+  // returned buf + 64, and the ".0" below went past the buffer (a stack
+  // overflow for e.g. precision 30, found fuzzing the writer's options).
+  precision = std::min(precision, kMaxPrecision);
   std::to_chars_result result =
       precision < 0 ? std::to_chars(buf, buf + 64, value, std::chars_format::fixed)
                     : std::to_chars(buf, buf + 64, value, std::chars_format::fixed, precision);

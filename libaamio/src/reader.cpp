@@ -74,6 +74,35 @@ bool ends_object(Tag tag) {
   return tag == Tag::Obj || tag == Tag::Frame || tag == Tag::EndGeometry;
 }
 
+/// Puts opaque lines in the writer's order: by slot (`after`), file order
+/// within a slot. File order alone is not enough: fields may come in any
+/// order (`Tx: N`, an unknown line, then `Name:`), a repeated field is kept
+/// at its own slot, and NObj:/NFrames:/Animation_mode: may be swapped, so
+/// a later slot can come first. The writer emits by slot, and documents
+/// compare extras in vector order, so without this `read(write(doc))`
+/// would differ from `doc` in the order of its extras.
+void sort_extras(std::vector<ExtraLine>& extras) {
+  std::stable_sort(extras.begin(), extras.end(),
+                   [](const ExtraLine& a, const ExtraLine& b) { return a.after < b.after; });
+}
+
+void sort_extras(Material& m) {
+  sort_extras(m.extras);
+  sort_extras(m.primary.texture.extras);
+  sort_extras(m.secondary.texture.extras);
+  if (m.sub_materials)
+    for (Material& sub : *m.sub_materials)
+      sort_extras(sub);
+}
+
+void sort_extras(Document& doc) {
+  sort_extras(doc.extras);
+  for (Material& m : doc.materials)
+    sort_extras(m);
+  for (Object& o : doc.objects)
+    sort_extras(o.extras);
+}
+
 std::string quote(std::string_view s) {
   return "'" + std::string(s) + "'";
 }
@@ -90,10 +119,12 @@ public:
     } catch (const ParseError& e) {
       pending_.push_back({Severity::Error, e.offset, e.expected, e.found, e.note});
     }
-    // Warnings come in parse order, so offsets increase; locate them in one go.
+    // Warnings come in parse order, so offsets increase; locate them in one
+    // go (the error may point back, e.g. to a count, and costs one rescan).
     result.diagnostics.reserve(pending_.size());
+    Locator locator(bytes_, binary_);
     for (Pending& p : pending_) {
-      Location loc = locate(bytes_, p.offset, binary_);
+      Location loc = locator.at(p.offset);
       Diagnostic d;
       d.severity = p.severity;
       d.file = options_.file_name;
@@ -261,6 +292,12 @@ private:
 
   std::string expect_rest_of_line() { return std::string(c_.take_rest_of_line()); }
 
+  /// Where the value after a tag starts (for diagnostics that point at it).
+  const char* value_start() {
+    c_.skip_space();
+    return c_.pos();
+  }
+
   /// A count before a list: in range and small enough that `min_bytes` per
   /// item fit in what is left of the file. Checked before any allocation.
   uint64_t expect_count(const char* what, size_t min_bytes_per_item) {
@@ -289,6 +326,27 @@ private:
       return;
     }
     fail(c_.pos(), std::string("end of line before the binary ") + what, describe_at(c_.pos(), c_.end()));
+  }
+
+  // ---- stray braces ------------------------------------------------------
+
+  /// A lone brace where no block opens or closes: AAM.md makes it a warning
+  /// (the tags determine the structure), so it is skipped. Returns true when
+  /// it took one.
+  bool take_stray_brace(const TagPeek& t, const char* expected) {
+    if (t.tag != Tag::OpenBrace && t.tag != Tag::CloseBrace) return false;
+    warn(t.begin, expected, std::string("a stray ") + (t.tag == Tag::OpenBrace ? "{" : "}"), "ignored");
+    take(t);
+    return true;
+  }
+
+  /// The tag after the token `t` (for telling a stray } from a closing one).
+  Tag tag_after(const TagPeek& t) {
+    const char* saved = c_.pos();
+    c_.set_pos(t.end);
+    Tag next = peek_tag().tag;
+    c_.set_pos(saved);
+    return next;
   }
 
   // ---- opaque data -------------------------------------------------------
@@ -388,9 +446,17 @@ private:
     take_top_level_extras(kDocEnd);
     c_.skip_space();
     if (!c_.at_end()) fail_here("end of file after ENDGEOMETRY");
+    sort_extras(doc_);
   }
 
   void detect_line_end() {
+    // An empty std::string_view{} has a null data(), and memchr's pointer
+    // must be valid even for 0 bytes (UBSan: nonnull-attribute). No line end
+    // gives CR LF below too.
+    if (bytes_.empty()) {
+      doc_.line_end = LineEnd::CrLf;
+      return;
+    }
     const char* p = static_cast<const char*>(std::memchr(bytes_.data(), '\n', bytes_.size()));
     const char* cr = static_cast<const char*>(std::memchr(bytes_.data(), '\r', bytes_.size()));
     if (cr && (!p || cr < p)) {
@@ -407,6 +473,9 @@ private:
         take_shaders(doc_.extras, after);
         continue;
       }
+      // No brace opens or closes a block at the top level.
+      if (take_stray_brace(t, "a section tag (MATERIALS, GEOMETRY, NObj:, Frame:, ENDGEOMETRY, ...)"))
+        continue;
       if (!take_opaque(doc_.extras, after)) return;
     }
   }
@@ -433,7 +502,7 @@ private:
           fail(t.begin, "ENDMATERIALS (MatCount: " + std::to_string(count) + ")",
                "another material, " + describe_at(t.begin, c_.end()));
         take(t);
-        const char* id_at = c_.pos();
+        const char* id_at = value_start();
         int32_t id = expect_i32("the material number");
         if (id != static_cast<int32_t>(doc_.materials.size()))
           warn(id_at, "Mat# " + std::to_string(doc_.materials.size()) + " (materials are numbered in order)",
@@ -442,11 +511,7 @@ private:
         doc_.materials.push_back(parse_material_body(id, 0, "the material"));
         continue;
       }
-      if (t.tag == Tag::CloseBrace) {
-        warn(t.begin, "Mat# or ENDMATERIALS", "a stray }", "ignored");
-        take(t);
-        continue;
-      }
+      if (take_stray_brace(t, "Mat# or ENDMATERIALS")) continue;
       // Lines between materials stay with the material before them (at its
       // end); before the first one they go to the top level.
       std::vector<ExtraLine>& extras = doc_.materials.empty() ? doc_.extras : doc_.materials.back().extras;
@@ -553,6 +618,11 @@ private:
       case Tag::CloseBrace: take(t); return m;
       default: break;
       }
+      if (t.tag == Tag::Sub && m.sub_materials)
+        fail(t.begin,
+             "} closing the multi-material (NSubs: " + std::to_string(m.sub_materials->size()) +
+                 " announces " + std::to_string(m.sub_materials->size()) + " sub-materials)",
+             "another sub-material, " + describe_at(t.begin, c_.end()));
       if (ends_material(t.tag) || t.token.empty()) {
         warn(t.begin, std::string("} closing ") + what, describe_at(t.begin, c_.end()),
              "the brace is missing; the tags still show the structure");
@@ -562,6 +632,7 @@ private:
         take_shaders(m.extras, last);
         continue;
       }
+      if (t.tag == Tag::OpenBrace && take_stray_brace(t, "a material field or }")) continue;
       if (take_opaque(m.extras, last)) continue;
       fail(t.begin, "a material field (Name:, Class:, Am:, ...) or }", describe_at(t.begin, c_.end()));
     }
@@ -570,13 +641,17 @@ private:
   std::vector<Material> parse_sub_materials(int depth) {
     uint64_t count = expect_count("sub-material count", kMinBytesPerMaterial);
     std::vector<Material> subs;
-    subs.reserve(count);
+    // note: no subs.reserve(count). The count is only checked against the
+    // bytes left (6 per sub-material), a Material is ~100x that, and each
+    // nesting level would reserve again while its parent's reservation is
+    // live: 64 levels of "NSubs: <max>" made the reader reserve ~6000x its
+    // input. Growing as sub-materials are read keeps memory to what exists.
     for (uint64_t k = 0; k < count; ++k) {
       TagPeek t = peek_tag();
       int32_t id = static_cast<int32_t>(k);
       if (t.tag == Tag::Sub) {
         take(t);
-        const char* id_at = c_.pos();
+        const char* id_at = value_start();
         id = expect_i32("the sub-material number");
         if (id != static_cast<int32_t>(k))
           warn(id_at, "Sub " + std::to_string(k) + " (sub-materials are numbered in order)",
@@ -653,6 +728,7 @@ private:
              "the brace is missing; the tags still show the structure");
         return tex;
       }
+      if (t.tag == Tag::OpenBrace && take_stray_brace(t, "a texture field or }")) continue;
       if (take_opaque(tex.extras, last)) continue;
       fail(t.begin, "a texture field (FN:, Fi:, Ch:, In:, UA: ... VT:) or }", describe_at(t.begin, c_.end()));
     }
@@ -689,6 +765,7 @@ private:
         have_frames = true;
       } else if (t.tag == Tag::AnimationMode && !have_mode) {
         take(t);
+        c_.skip_blanks();
         const char* at = c_.pos();
         std::string_view mode = c_.peek_token_on_line();
         if (mode == "None")
@@ -771,6 +848,11 @@ private:
         continue;
       }
       bool closing = t.tag == Tag::CloseBrace;
+      // A } with objects still to come, or a {, is stray.
+      if ((closing && index < object_count && tag_after(t) == Tag::Obj) || t.tag == Tag::OpenBrace) {
+        take_stray_brace(t, "Obj: or } closing the frame");
+        continue;
+      }
       if (closing || t.tag == Tag::Frame || t.tag == Tag::EndGeometry || t.token.empty()) {
         if (index < object_count)
           fail(t.begin,
@@ -807,7 +889,6 @@ private:
     obj.name = expect_rest_of_line();
     expect_tag(Tag::Par, "(the parent id)");
     obj.parent = expect_i32("the parent id");
-    expect_open_brace("the object");
 
     uint32_t last = 0;
     bool have_vlist = false, have_tvlist = false, have_ilist = false, have_matid = false;
@@ -819,6 +900,27 @@ private:
     };
     bool seen_piv = false, seen_mir = false, seen_tm = false, seen_prop = false, seen_skin = false,
          seen_clist = false, seen_anim = false;
+    // The PDF's character example puts Piv:, Mir: and TM: before the
+    // object's brace, real files inside it; both read the same.
+    for (bool before_brace = true; before_brace;) {
+      TagPeek t = peek_tag();
+      switch (t.tag) {
+      case Tag::Piv:
+        once(seen_piv, t, kObjPivot);
+        obj.pivot = expect_floats<7>("Piv:");
+        break;
+      case Tag::Mir:
+        once(seen_mir, t, kObjMirror);
+        obj.mirror = static_cast<int32_t>(expect_int("Mir:", 0, 1));
+        break;
+      case Tag::TM:
+        once(seen_tm, t, kObjTransform);
+        obj.transform = expect_floats<15>("TM:");
+        break;
+      default: before_brace = false;
+      }
+    }
+    expect_open_brace("the object");
     for (;;) {
       TagPeek t = peek_tag();
       switch (t.tag) {
@@ -897,6 +999,7 @@ private:
         take_shaders(obj.extras, last);
         continue;
       }
+      if (t.tag == Tag::OpenBrace && take_stray_brace(t, "an object field or }")) continue;
       if (take_opaque(obj.extras, last)) continue;
       fail(t.begin, "an object field (MatID:, V_List:, TV_List:, I_List:, ...) or }",
            describe_at(t.begin, c_.end()));
@@ -914,14 +1017,14 @@ private:
     size_t frame = doc_.frame_labels.size() - 1;
     TagPeek t = peek_tag();
     take(t);
-    const char* at = c_.pos();
+    const char* at = value_start();
     int32_t id = expect_i32("the object id");
     std::string name = expect_rest_of_line();
     if (id != obj.id || name != obj.name)
       fail(at, "Obj: " + std::to_string(obj.id) + " " + obj.name + " (objects keep frame 0's order)",
            "Obj: " + std::to_string(id) + " " + name);
     expect_tag(Tag::Par, "(the parent id)");
-    at = c_.pos();
+    at = value_start();
     int32_t parent = expect_i32("the parent id");
     if (parent != obj.parent)
       fail(at, "Par: " + std::to_string(obj.parent) + " (as in frame 0)", std::to_string(parent));
@@ -1012,8 +1115,19 @@ private:
       if (c_.remaining() < bytes)
         fail(c_.end(), std::to_string(bytes) + " bytes of binary " + item + " data", "end of file");
       const char* data = c_.pos();
-      std::memcpy(out, data, bytes); // note: little-endian hosts only (checked in aamio.cpp)
+      // An empty list (V_List: 0) has out == nullptr, and memcpy's pointers
+      // must be valid even for 0 bytes (UBSan: nonnull-attribute).
+      if (bytes > 0) std::memcpy(out, data, bytes); // note: little-endian hosts only (checked in aamio.cpp)
+      // A float is NaN or infinite when its exponent bits are all set. One
+      // branch-free pass (vectorized) tells whether any is; the loop that
+      // names the first one runs only then.
+      uint32_t non_finite = 0;
       for (uint64_t i = 0; i < count; ++i) {
+        uint32_t b;
+        std::memcpy(&b, out + i, 4);
+        non_finite |= static_cast<uint32_t>((b & 0x7F800000u) == 0x7F800000u);
+      }
+      for (uint64_t i = 0; non_finite && i < count; ++i) {
         if (!std::isfinite(out[i]))
           fail(data + i * 4, std::string("a finite number for ") + what,
                std::isnan(out[i]) ? "NaN" : "infinity",
@@ -1200,11 +1314,38 @@ private:
     }
   }
 
+  /// Reserves a binary group's triangles and texture streams before they are
+  /// read: once the first record shows how many TI: records follow it, every
+  /// record has the same length, so a stride scan over the "I: " markers
+  /// counts them. Capacity only (the loop still checks every record), and at
+  /// most `left` and what the bytes can hold. Without it every group but the
+  /// last grew by doubling, and texture streams always did; the copies took
+  /// about a third of the binary read.
+  static void reserve_binary_group(Group& group, const char* p, const char* end, uint64_t left) {
+    const size_t avail = static_cast<size_t>(end - p);
+    auto has = [&](size_t at, std::string_view tag) {
+      return at + tag.size() <= avail && std::memcmp(p + at, tag.data(), tag.size()) == 0;
+    };
+    const size_t tri_record = kBinaryTriangleTag.size() + kBinaryTriangleBytes;
+    const size_t tex_record = kBinaryTexTag.size() + kBinaryTexBytes;
+    size_t streams = 0;
+    while (streams < 2 && has(tri_record + tex_record * streams, kBinaryTexTag))
+      ++streams;
+    const size_t record = tri_record + tex_record * streams;
+    uint64_t n = 0;
+    for (size_t at = 0; n < left && at + record <= avail && has(at, kBinaryTriangleTag); at += record)
+      ++n;
+    group.triangles.reserve(static_cast<size_t>(n));
+    for (size_t s = 0; s < streams; ++s)
+      group.tex[s].reserve(static_cast<size_t>(n));
+  }
+
   void parse_binary_records(Object& obj, Group& group, uint64_t left, uint64_t total) {
     const uint32_t nv = static_cast<uint32_t>(obj.positions.size());
     const uint32_t nt = static_cast<uint32_t>(obj.tex_coords.size());
     const char* p = c_.pos();
     const char* end = c_.end();
+    reserve_binary_group(group, p, end, left);
     int streams = -1;
     for (;;) {
       if (end - p >= 3 && std::memcmp(p, "I: ", 3) == 0) {

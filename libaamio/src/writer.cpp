@@ -32,6 +32,17 @@ public:
     out_.reserve(estimate_size());
     if (binary_) line(0, kBinaryMarker);
     if (doc_.header != Header::None) line(0, header_tag(doc_.header));
+    // An opaque line can begin with the bytes of a UTF-8 byte order mark (it
+    // was not at the start of the file it came from). As the first bytes of
+    // a text file the reader would skip them as a BOM and lose them, so such
+    // a line is pushed down by an empty line, which the reader skips.
+    if (out_.empty()) {
+      for (const ExtraLine& e : doc_.extras)
+        if (e.after == kDocHeader) {
+          if (e.text.compare(0, 3, "\xEF\xBB\xBF") == 0) out_ += eol_;
+          break;
+        }
+    }
     extras(doc_.extras, kDocHeader, 0);
 
     line(0, "MATERIALS");
@@ -422,10 +433,14 @@ private:
 
 std::string write_string(const Document& doc, const WriteOptions& options) {
   assert(check_document(doc).empty() && "write_string: the document breaks an invariant");
+  assert(options.precision >= -1 && options.precision <= WriteOptions::kMaxPrecision);
   return detail::Writer(doc, options).run();
 }
 
 Status write_file(const Document& doc, const std::string& path, const WriteOptions& options) {
+  if (options.precision < -1 || options.precision > WriteOptions::kMaxPrecision)
+    return Status::invalid(path + ": cannot write: precision " + std::to_string(options.precision) +
+                           " is outside -1.." + std::to_string(WriteOptions::kMaxPrecision));
   std::string problem = check_document(doc);
   if (!problem.empty()) return Status::invalid(path + ": cannot write: " + problem);
   return write_bytes_atomic(path, write_string(doc, options));

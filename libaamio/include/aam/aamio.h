@@ -62,7 +62,10 @@ struct WriteOptions {
   /// Decimals for every float. -1 (default): the shortest fixed-notation text
   /// that reads back to the identical float, never exponent notation.
   /// 4 gives the exporters' style; fewer than 9 may change values.
+  /// Must be in -1..kMaxPrecision (write_file refuses others).
   int precision = -1;
+
+  static constexpr int kMaxPrecision = 20;
 };
 
 /// Writes a document; the output is canonical (tabs, braces on their own
@@ -78,8 +81,9 @@ std::string write_string(const Document& doc, const WriteOptions& options = {});
 Status write_file(const Document& doc, const std::string& path, const WriteOptions& options = {});
 
 /// Checks the invariants the writer relies on (indices in range, per-frame
-/// vertex counts, texture streams sized like their groups). Returns a
-/// message naming the first violation, or "" when the document is sound.
+/// vertex counts, texture streams sized like their groups, finite numbers,
+/// no line breaks in names). Returns a message naming the first violation,
+/// or "" when the document is sound.
 std::string check_document(const Document& doc);
 
 /// Reads a whole file into memory. Empty optional and `error` set on failure.

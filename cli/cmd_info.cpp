@@ -1,0 +1,156 @@
+// `aamopt info FILE [--json]`: what an AAM file holds.
+#include "command.h"
+#include "exit_codes.h"
+#include "input.h"
+#include "messages.h"
+#include "summary.h"
+
+#include <fmt/format.h>
+
+#include <memory>
+
+namespace aam::cli {
+
+namespace {
+
+struct InfoOptions {
+  std::string file;
+  bool json = false;
+};
+
+std::string plural(size_t n, const char* one, const char* many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
+}
+
+std::string box_text(const Box& box) {
+  if (box.empty) return "empty";
+  return fmt::format("({}, {}, {}) .. ({}, {}, {})", box.min.x, box.min.y, box.min.z, box.max.x, box.max.y,
+                     box.max.z);
+}
+
+class HumanReport {
+public:
+  HumanReport(const Document& doc, const std::vector<TextureRef>& textures)
+      : doc_(doc), textures_(textures) {}
+
+  void print(const std::string& path) {
+    fmt::print("{}\n", path);
+    fmt::print("  header:     {}\n", doc_.header == Header::None ? "none" : header_tag(doc_.header));
+    fmt::print("  encoding:   {}, {} line ends\n", encoding_name(doc_.encoding),
+               doc_.encoding == Encoding::Binary ? "lf" : line_end_name(doc_.line_end));
+    fmt::print("  geometry:   {}smoothing groups, NFrames {}, animation {}, {}\n",
+               doc_.smoothing_groups_enabled ? "" : "no ", doc_.frame_count,
+               animation_mode_name(doc_.animation_mode),
+               plural(doc_.frame_labels.size(), "frame block", "frame blocks"));
+    fmt::print("  materials:  {}\n", doc_.materials.size());
+    for (const Material& m : doc_.materials)
+      material(m, fmt::format("Mat# {}", m.id), 4);
+    fmt::print("  objects:    {}\n", doc_.objects.size());
+    Box total;
+    size_t vertices = 0, tex_vertices = 0, triangles = 0;
+    for (const Object& o : doc_.objects) {
+      object(o);
+      total.add(object_box(o));
+      vertices += o.positions.size();
+      tex_vertices += o.tex_coords.size();
+      triangles += o.triangle_count();
+    }
+    fmt::print("  total:      {}, {}, {}\n", plural(vertices, "vertex", "vertices"),
+               plural(tex_vertices, "texture vertex", "texture vertices"),
+               plural(triangles, "triangle", "triangles"));
+    fmt::print("  bbox:       {}\n", box_text(total));
+  }
+
+private:
+  void texture(const TextureSlot& slot, const char* tag, int indent) {
+    if (slot.flag != Flag::Yes) return;
+    std::string file = slot.texture.file ? *slot.texture.file : "(no FN:)";
+    std::string state;
+    if (slot.texture.file && !slot.texture.file->empty() && next_ < textures_.size())
+      state = textures_[next_++].exists ? "" : " (missing)";
+    std::string channel = slot.texture.channel ? fmt::format(", channel {}", *slot.texture.channel) : "";
+    fmt::print("{:{}}{} {}{}{}\n", "", indent, tag, file, channel, state);
+  }
+
+  void material(const Material& m, const std::string& label, int indent) {
+    fmt::print("{:{}}{} \"{}\" ({})\n", "", indent, label, m.name.value_or(""),
+               m.class_name.value_or("no class"));
+    texture(m.primary, "Tx:", indent + 2);
+    texture(m.secondary, "TS:", indent + 2);
+    if (m.sub_materials)
+      for (const Material& s : *m.sub_materials)
+        material(s, fmt::format("Sub {}", s.id), indent + 2);
+  }
+
+  void object(const Object& o) {
+    fmt::print("    Obj {} \"{}\" (parent {}, MatID {}): {}, {}, {} in {}\n", o.id, o.name, o.parent,
+               o.material_id, plural(o.positions.size(), "vertex", "vertices"),
+               plural(o.tex_coords.size(), "texture vertex", "texture vertices"),
+               plural(o.triangle_count(), "triangle", "triangles"),
+               plural(o.groups.size(), "group", "groups"));
+    for (const Group& g : o.groups) {
+      const Material* gm = group_material(doc_, o, g);
+      int streams = g.tex_stream_count();
+      std::string layers;
+      for (int s = 0; s < streams; ++s)
+        layers += fmt::format("{}{}", s ? ", " : "", texture_layer_of_stream(gm, streams, s));
+      fmt::print("      group {}: {}, {}{}\n", g.id, plural(g.triangles.size(), "triangle", "triangles"),
+                 plural(static_cast<size_t>(streams), "UV stream", "UV streams"),
+                 streams ? " (layer " + layers + ")" : "");
+    }
+    if (!o.frame_positions.empty()) fmt::print("      frames: {}\n", 1 + o.frame_positions.size());
+    for (const Track& t : o.tracks)
+      fmt::print("      track {}: {}\n", track_tag(t.kind), plural(t.key_count(), "key", "keys"));
+    fmt::print("      bbox: {}\n", box_text(object_box(o)));
+  }
+
+  const Document& doc_;
+  const std::vector<TextureRef>& textures_;
+  size_t next_ = 0;
+};
+
+int run_info(const InfoOptions& options) {
+  LoadedAam in = load_aam(options.file, false);
+  if (!in.document) {
+    print_diagnostics(stderr, in.diagnostics);
+    return in.exit_code;
+  }
+  const Document& doc = *in.document;
+  std::vector<TextureRef> textures = texture_references(doc, in.bytes, in.path);
+  if (options.json) {
+    fmt::print("{}\n", info_json(doc, textures, in.diagnostics).dump(2));
+    return kExitOk;
+  }
+  HumanReport(doc, textures).print(in.path);
+  std::vector<Diagnostic> messages = in.diagnostics;
+  for (const TextureRef& t : textures)
+    if (!t.exists) messages.push_back(missing_texture_note(in.path, t));
+  if (!messages.empty()) {
+    fmt::print("  diagnostics:\n");
+    for (const Diagnostic& d : messages)
+      fmt::print("    {}\n", d.format());
+  }
+  return kExitOk;
+}
+
+} // namespace
+
+Command register_info(CLI::App& parent) {
+  auto options = std::make_shared<InfoOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "info", "Describe an AAM file: header, encoding, materials, objects, counts, bounding boxes.");
+  app->add_option("FILE", options->file, "The AAM file (text or binary, any extension)")->required();
+  app->add_flag("--json", options->json, "Print JSON instead (shape: docs/cli.md, key \"schema\")");
+  app->footer("Prints the header and encoding, the materials with their sub-materials and textures\n"
+              "(a texture file missing next to FILE is a note, never a failure), each object with\n"
+              "its vertex, texture-vertex, triangle and group counts, UV streams per group, frames\n"
+              "and animation tracks, and the bounding box of the frame-0 positions as stored.\n"
+              "Reader warnings are listed at the end. Exit 1 when FILE has an error (printed on\n"
+              "stderr as FILE:LINE:COL: error: ...), 3 when it cannot be read.\n\n"
+              "Example:\n"
+              "  aamopt info scene.aam\n"
+              "  aamopt info --json scene.aam > scene.json");
+  return {app, [options] { return run_info(*options); }};
+}
+
+} // namespace aam::cli

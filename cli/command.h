@@ -1,0 +1,27 @@
+// The subcommand contract of aamopt: each cli/cmd_<name>.cpp defines one
+// register_<name> function that adds its CLI::App (options bound to a struct
+// it owns, help text, an example) and returns how to run it. main.cpp holds
+// only the table of these functions.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace aam::cli {
+
+/// A registered subcommand: its parser and the action run when it was chosen
+/// on the command line. `run` returns an ExitCode (exit_codes.h).
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+/// Signature of every register function: adds the subcommand to `parent`.
+using RegisterCommand = Command (*)(CLI::App& parent);
+
+Command register_info(CLI::App& parent);     ///< cmd_info.cpp
+Command register_validate(CLI::App& parent); ///< cmd_validate.cpp
+Command register_convert(CLI::App& parent);  ///< cmd_convert.cpp
+
+} // namespace aam::cli
