@@ -40,9 +40,9 @@ add_subdirectory(libaamio)
 add_subdirectory(filters)
 add_subdirectory(cli)
 
+enable_testing() # also for the fuzz replay test in fuzz/
 if(AAM_BUILD_TESTS)
   find_package(GTest REQUIRED)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(AAM_BUILD_BENCH)

@@ -74,17 +74,11 @@ Status read_mesh_document(const std::string& path, Format format, const std::str
     for (auto h : mesh.halfedges())
       mesh.set_texcoord2D(h, mesh.texcoord2D(mesh.to_vertex_handle(h)));
   mesh.release_vertex_texcoords2D();
+  // The mesh type always has halfedge texcoords; without any in the file they
+  // hold nothing meaningful (uninitialized, for some readers), so drop them
+  // and the document gets no UV layer.
+  if (!corner_uv && !vertex_uv) mesh.release_halfedge_texcoords2D();
   *doc = document_from_openmesh(mesh, object_name);
-  if (!corner_uv && !vertex_uv) {
-    // The mesh type always has halfedge texcoords; without any in the file
-    // they hold nothing meaningful (uninitialized, for some readers).
-    for (Object& o : doc->objects) {
-      o.tex_coords.clear();
-      for (Group& g : o.groups)
-        for (auto& stream : g.tex)
-          stream.clear();
-    }
-  }
   // OpenMesh's readers accept "nan" and "inf"; AAM does not.
   for (const Object& o : doc->objects) {
     for (size_t i = 0; i < o.positions.size(); ++i) {

@@ -13,7 +13,7 @@
 //     and writing that document again gives the same bytes;
 //   - binary -> read gives an equal document, the same binary bytes again,
 //     and the same text as the direct text write;
-//   - fixed decimals (--precision 0..32) still read back;
+//   - fixed decimals (every precision the writer takes) still read back;
 //   - strict mode agrees with the warnings of the tolerant mode.
 // A broken promise prints what broke and aborts, which libFuzzer reports as
 // a crash with the input saved.
@@ -198,10 +198,11 @@ void check_round_trips(const aam::Document& doc, size_t variant) {
   if (aam::write_string(d2, bin) != b1) broken("binary -> read -> binary gives identical bytes", "");
   if (aam::write_string(d2, text) != t1) broken("text -> binary -> text gives identical text", "");
 
-  // Fixed decimals (4 is the exporters' style; 0 drops the point; past 20
-  // they are clamped) round values, so only the structure must survive.
+  // Fixed decimals (4 is the exporters' style, 0 drops the point, 20 is
+  // the most write_string takes; -FLT_MAX then fills the number buffer to
+  // within 3 bytes) round values, so only the structure must survive.
   aam::WriteOptions fixed = text;
-  fixed.precision = static_cast<int>(variant / 3 % 33);
+  fixed.precision = static_cast<int>(variant / 3 % (aam::WriteOptions::kMaxPrecision + 1));
   std::string f1 = aam::write_string(doc, fixed);
   aam::ReadResult rf = aam::read_memory(f1);
   if (!rf.ok()) broken("fixed-decimals output reads back", diagnostics_text(rf) + "---\n" + f1);

@@ -160,6 +160,10 @@ enum DocumentPosition : uint32_t {
   kDocEnd,
 };
 
+// The binary encoding is little-endian; the reader and writer copy records
+// straight into and out of the document's arrays.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "binary AAM I/O assumes a little-endian host");
+
 inline constexpr std::string_view kBinaryMarker = "BINARY";
 
 // Binary records (AAM.md, "What real files show"): positions n x 3 float32,

@@ -1117,7 +1117,7 @@ private:
       const char* data = c_.pos();
       // An empty list (V_List: 0) has out == nullptr, and memcpy's pointers
       // must be valid even for 0 bytes (UBSan: nonnull-attribute).
-      if (bytes > 0) std::memcpy(out, data, bytes); // note: little-endian hosts only (checked in aamio.cpp)
+      if (bytes > 0) std::memcpy(out, data, bytes); // little-endian, as format.h asserts
       // A float is NaN or infinite when its exponent bits are all set. One
       // branch-free pass (vectorized) tells whether any is; the loop that
       // names the first one runs only then.
@@ -1160,6 +1160,11 @@ private:
          "the bone weights are kept verbatim up to the next tag and written back");
     for (;;) {
       TagPeek next = peek_tag();
+      // A stray { is skipped here as anywhere in an object, and the weights
+      // go on after it: written back without the brace, the lines after it
+      // read as weights, so they must be weights now (else they were opaque
+      // lines at the SKIN: slot and a round trip moved them into the skin).
+      if (next.tag == Tag::OpenBrace && take_stray_brace(next, "an object field or }")) continue;
       if (next.token.empty() || next.tag != Tag::Unknown) return;
       skin.lines.push_back(expect_rest_of_line());
     }
