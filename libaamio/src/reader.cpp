@@ -532,6 +532,20 @@ private:
     extras.push_back({slot, expect_rest_of_line()});
   }
 
+  /// Takes the tag of a field not read yet and records its slot in `last`;
+  /// a repeated field is kept as an opaque line instead. Returns whether the
+  /// caller should read the value.
+  bool take_field(bool already_set, const TagPeek& t, uint32_t slot, std::vector<ExtraLine>& extras,
+                  uint32_t& last) {
+    if (already_set) {
+      keep_duplicate(t, extras, slot);
+      return false;
+    }
+    take(t);
+    last = slot;
+    return true;
+  }
+
   /// The slot of the last field a material has (where trailing lines go).
   static uint32_t last_slot(const Material& m) {
     if (m.secondary.flag != Flag::Absent) return kMatSecondary;
@@ -555,14 +569,8 @@ private:
     m.id = id;
     expect_open_brace(what);
     uint32_t last = 0; // slot of the last field read
-    auto field = [&](auto& value, const TagPeek& t, uint32_t slot) -> bool {
-      if (value) {
-        keep_duplicate(t, m.extras, slot);
-        return false;
-      }
-      take(t);
-      last = slot;
-      return true;
+    auto field = [&](const auto& value, const TagPeek& t, uint32_t slot) {
+      return take_field(value.has_value(), t, slot, m.extras, last);
     };
     for (;;) {
       TagPeek t = peek_tag();
@@ -673,15 +681,9 @@ private:
   Texture parse_texture_block() {
     Texture tex;
     expect_open_brace("the texture block");
-    uint32_t last = 0;
-    auto field = [&](auto& value, const TagPeek& t, uint32_t slot) -> bool {
-      if (value) {
-        keep_duplicate(t, tex.extras, slot);
-        return false;
-      }
-      take(t);
-      last = slot;
-      return true;
+    uint32_t last = 0; // slot of the last field read
+    auto field = [&](const auto& value, const TagPeek& t, uint32_t slot) {
+      return take_field(value.has_value(), t, slot, tex.extras, last);
     };
     for (;;) {
       TagPeek t = peek_tag();
