@@ -18,6 +18,17 @@ endif()
 option(AAM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(AAM_BUILD_BENCH "Build the benchmarks" ON)
 option(AAM_FUZZ "Build the libFuzzer target (needs clang)" OFF)
+# Filter plugins are shared libraries that share libaamio with aamopt, so
+# aamio is shared too (the fuzz build links everything statically).
+if(AAM_FUZZ)
+  set(BUILD_SHARED_LIBS OFF)
+else()
+  option(BUILD_SHARED_LIBS "Build libaamio as shared libraries" ON)
+endif()
+# Installed binaries find libaamio in ../lib; plugins find it beside them
+# (build tree) or one level up (lib/aamopt/ when installed).
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib;$ORIGIN;$ORIGIN/..")
 
 # Our warnings, applied per target so that third-party headers (included as
 # SYSTEM) stay quiet.

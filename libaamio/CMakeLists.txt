@@ -10,6 +10,7 @@ add_library(aamio
   src/writer.cpp
   src/check_document.cpp
   src/file_io.cpp
+  src/filter.cpp
 )
 add_library(aamio::aamio ALIAS aamio)
 target_include_directories(aamio PUBLIC

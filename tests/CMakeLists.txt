@@ -28,3 +28,10 @@ aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_openme
 aam_test(test_cli SOURCES test_cli.cpp LIBS aamio nlohmann_json::nlohmann_json)
 # The CLI tests run the real binary.
 add_dependencies(test_cli aamopt)
+
+# Filters: the algorithms are called directly (aam_filters); the host and
+# the plugin loading are tested through aam_filter_host.
+foreach(t weld compact cleanup normals split reorder filter_invariants)
+  aam_test(test_${t} SOURCES filters/test_${t}.cpp LIBS aam_filters)
+endforeach()
+aam_test(test_filter_host SOURCES filters/test_filter_host.cpp LIBS aam_filter_host aam_filters)

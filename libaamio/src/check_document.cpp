@@ -79,7 +79,8 @@ std::string check_document(const Document& doc) {
       if (f.size() != o.positions.size()) return p + ": a frame has a different vertex count";
       if (!all_finite(f)) return p + ": a frame position is not finite";
     }
-    if (!all_finite(o.positions) || !all_finite(o.tex_coords) || (o.colors && !all_finite(*o.colors)))
+    if (!all_finite(o.positions) || !all_finite(o.tex_coords) || !all_finite(o.normals) ||
+        (o.colors && !all_finite(*o.colors)))
       return p + ": a position, texture coordinate or color is not finite";
     if ((o.pivot && !all_finite(o.pivot->data(), 7)) || (o.transform && !all_finite(o.transform->data(), 15)))
       return p + ": Piv: or TM: is not finite";
@@ -99,6 +100,12 @@ std::string check_document(const Document& doc) {
         for (const TexTriangle& t : grp.tex[s])
           for (uint32_t v : t)
             if (v >= nt) return q + ": texture index " + std::to_string(v) + " >= " + std::to_string(nt);
+      if (!grp.normal_indices.empty() && grp.normal_indices.size() != grp.triangles.size())
+        return q + ": normal_indices does not have one entry per triangle";
+      for (const auto& t : grp.normal_indices)
+        for (uint32_t v : t)
+          if (v >= o.normals.size())
+            return q + ": normal index " + std::to_string(v) + " >= " + std::to_string(o.normals.size());
     }
     for (const Track& t : o.tracks) {
       const size_t floats = static_cast<size_t>(track_floats_per_key(t.kind));

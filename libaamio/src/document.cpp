@@ -277,7 +277,9 @@ private:
       pods(q + ".triangles", a.groups[g].triangles, b.groups[g].triangles);
       pods(q + ".tex[0]", a.groups[g].tex[0], b.groups[g].tex[0]);
       pods(q + ".tex[1]", a.groups[g].tex[1], b.groups[g].tex[1]);
+      pods(q + ".normal_indices", a.groups[g].normal_indices, b.groups[g].normal_indices);
     }
+    pods(p + ".normals", a.normals, b.normals);
     value(p + ".anim_ctrl", static_cast<int>(a.anim_ctrl), static_cast<int>(b.anim_ctrl));
     size(p + ".tracks", a.tracks.size(), b.tracks.size());
     for (size_t t = 0; t < a.tracks.size() && !done(); ++t) {

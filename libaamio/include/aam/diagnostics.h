@@ -34,7 +34,7 @@ struct Diagnostic {
 
 /// The outcome of an operation that can fail on bad input or I/O.
 struct Status {
-  enum class Code : uint8_t { Ok, InvalidInput, IoError, Unsupported };
+  enum class Code : uint8_t { Ok, InvalidInput, IoError, Unsupported, Cancelled };
   Code code = Code::Ok;
   std::string message; ///< one line, already including the file name
 
@@ -43,6 +43,7 @@ struct Status {
   static Status invalid(std::string m) { return {Code::InvalidInput, std::move(m)}; }
   static Status io(std::string m) { return {Code::IoError, std::move(m)}; }
   static Status unsupported(std::string m) { return {Code::Unsupported, std::move(m)}; }
+  static Status cancelled(std::string m) { return {Code::Cancelled, std::move(m)}; }
 };
 
 } // namespace aam

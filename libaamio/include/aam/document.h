@@ -118,6 +118,10 @@ struct Group {
   int32_t id = 0;
   std::vector<Triangle> triangles;
   std::array<std::vector<TexTriangle>, 2> tex;
+  /// Per-corner indices into Object::normals, one entry per triangle, or
+  /// empty when the object has no normals. Not part of AAM files (see
+  /// Object::normals).
+  std::vector<std::array<uint32_t, 3>> normal_indices;
 
   /// Number of `TI:` lines per triangle: 0, 1 or 2.
   int tex_stream_count() const { return tex[1].empty() ? (tex[0].empty() ? 0 : 1) : 2; }
@@ -174,6 +178,13 @@ struct Object {
   std::optional<std::vector<Color>> colors;       ///< C_List: per-vertex colors
   std::vector<Vec2> tex_coords;                   ///< TV_List, shared by both layers
   std::vector<Group> groups;                      ///< I_List
+
+  /// Render normals of frame 0, addressed per corner by Group::normal_indices.
+  /// AAM has no normal field: the `normals` filter computes them from the
+  /// smoothing groups, later filters and the exports (OBJ, PLY, glTF) use
+  /// them, and the AAM writer leaves them out. Filters that change the
+  /// triangles keep them consistent (or clear them).
+  std::vector<Vec3> normals;
 
   Flag anim_ctrl = Flag::Absent; ///< Anim_Ctrl:
   std::vector<Track> tracks;     ///< after Anim_Ctrl: Y

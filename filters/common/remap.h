@@ -1,0 +1,44 @@
+// Index remapping shared by the filters: every change of an object's vertex,
+// texture-vertex or normal lists goes through here, so Full frames, per-vertex
+// colors and every index stream always move together.
+#pragma once
+
+#include <aam/document.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace aam::filters {
+
+/// Marks an old index that has no new one (the item is dropped).
+inline constexpr uint32_t kDropped = UINT32_MAX;
+
+/// Rebuilds the vertex list: new vertex `remap[old]` takes old vertex `old`
+/// (several old vertices may map to one new: the first one in old order gives
+/// its position); `new_count` new vertices. Positions of every Full frame and
+/// per-vertex colors (C_List with one color per vertex) follow; every `I:`
+/// index is rewritten. Must: every index a triangle uses maps to a new one.
+void remap_vertices(Object& object, const std::vector<uint32_t>& remap, size_t new_count);
+
+/// The same for TV_List and the `TI:` streams.
+void remap_tex_coords(Object& object, const std::vector<uint32_t>& remap, size_t new_count);
+
+/// The same for Object::normals and Group::normal_indices.
+void remap_normals(Object& object, const std::vector<uint32_t>& remap, size_t new_count);
+
+/// Keeps the triangles of `group` whose `keep` flag is set, in order, with
+/// their texture and normal index streams.
+void keep_triangles(Group& group, const std::vector<char>& keep);
+
+/// Reorders the triangles of `group`: new triangle i is old triangle order[i].
+void reorder_triangles(Group& group, const std::vector<uint32_t>& order);
+
+/// Which old indices the triangles use: used[i] != 0 for vertex i.
+std::vector<char> used_vertices(const Object& object);
+std::vector<char> used_tex_coords(const Object& object);
+
+/// A remap that drops unused items and keeps the order of the rest; returns
+/// the number kept in `*kept`.
+std::vector<uint32_t> compacting_remap(const std::vector<char>& used, size_t* kept);
+
+} // namespace aam::filters
