@@ -9,3 +9,11 @@ endif()
 
 add_executable(bench_parse bench_parse.cpp)
 target_link_libraries(bench_parse PRIVATE aamio aam_testsupport OpenMeshCore aam_warnings)
+
+# bench_filters: weld + normals + split throughput, and reorder beside a
+# direct meshoptimizer call on the same index buffer (see bench/README.md).
+# (Imported targets are per directory: find meshoptimizer here too.)
+find_package(meshoptimizer REQUIRED)
+add_executable(bench_filters bench_filters.cpp)
+target_link_libraries(bench_filters PRIVATE aam_filters aam_testsupport meshoptimizer::meshoptimizer aam_warnings)
+target_include_directories(bench_filters PRIVATE ${PROJECT_SOURCE_DIR}/cli) # heap_tuning.h

@@ -1,5 +1,6 @@
 // `aamopt convert IN OUT`: AAM to AAM (re-encode), and AAM to and from OBJ,
-// PLY, OFF and STL through OpenMesh.
+// PLY, OFF and STL through OpenMesh; OBJ and PLY get render normals from the
+// smoothing groups (the normals filter's function) unless --no-normals.
 #include "command.h"
 #include "exit_codes.h"
 #include "formats.h"
@@ -26,6 +27,7 @@ struct ConvertOptions {
   int precision = -1;
   bool in_place = false;
   bool quiet = false;
+  bool no_normals = false;
   // Which of the above were given (CLI11 counts, copied before run).
   bool eol_given = false, precision_given = false;
 };
@@ -63,6 +65,8 @@ int run_convert(ConvertOptions o) {
   if (*out_format != Format::Aam && (o.eol_given || o.precision_given))
     return usage(fmt::format("{} applies to AAM output only", o.eol_given ? "--eol" : "--precision"));
   if (o.binary && o.eol_given) return usage("--eol applies to text output only (binary AAM uses LF)");
+  if (o.no_normals && *out_format != Format::Obj && *out_format != Format::Ply)
+    return usage("--no-normals applies to OBJ and PLY output only (the other formats get no normals)");
 
   bool same = o.in == o.out || same_file(o.in, o.out);
   if (same && !o.in_place)
@@ -108,7 +112,7 @@ int run_convert(ConvertOptions o) {
     }
     encoding = o.binary ? "binary" : fmt::format("text, {}", o.eol);
   } else {
-    if (Status s = write_mesh_document(doc, o.out, *out_format, o.binary); !s.ok()) {
+    if (Status s = write_mesh_document(doc, o.out, *out_format, o.binary, !o.no_normals); !s.ok()) {
       print_status_error(o.out, s);
       return kExitIoError;
     }
@@ -146,6 +150,9 @@ Command register_convert(CLI::App& parent) {
                       "reads back to the identical float; 4 is the exporters' style and may round)")
           ->check(CLI::Range(0, 20));
   app->add_flag("--in-place", options->in_place, "Allow OUT to be IN (or omit OUT): rewrite IN atomically");
+  app->add_flag("--no-normals", options->no_normals,
+                "OBJ and PLY output without normals (by default they get the render normals of the "
+                "smoothing groups: OBJ `vn` per corner, PLY `nx ny nz` per vertex)");
   app->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
   app->footer(std::string(formats_help()) +
               "\nAAM output is text with CR LF line ends (the exporters' style) unless --binary or\n"
@@ -156,10 +163,19 @@ Command register_convert(CLI::App& parent) {
               "--in-place. On success one summary line goes to stdout; what OUT's format drops is\n"
               "a note on stderr. Exit 1 when IN is invalid, 3 when IN cannot be read or OUT\n"
               "cannot be written.\n\n"
+              "Normals: unless --no-normals, OBJ and PLY output gets the render normals of the\n"
+              "smoothing groups (3ds Max rules: faces whose masks share a bit are smoothed\n"
+              "together, mask 0 is flat, vertices at the same position count as one; without\n"
+              "SmGEnabled a 45-degree crease angle decides), as `aamopt optimize --normals` computes\n"
+              "them. OBJ: one `vn` per distinct normal, faces `f v/vt/vn` (or `f v//vn`), the\n"
+              "vertices unchanged. PLY keeps normals per vertex only (`nx ny nz`), so its vertices\n"
+              "are split by normal: one per distinct (position, normal). OFF and STL get none\n"
+              "(STL keeps its facet normals, computed from each triangle).\n\n"
               "Examples:\n"
               "  aamopt convert scene.aam scene-bin.aam --binary\n"
               "  aamopt convert scene.aam --in-place --precision 4\n"
               "  aamopt convert scene.aam scene.obj\n"
+              "  aamopt convert scene.aam scene.ply --binary --no-normals\n"
               "  aamopt convert scan.ply scan.aam");
   return {app, [options, eol, precision] {
             ConvertOptions o = *options;

@@ -23,5 +23,9 @@ using RegisterCommand = Command (*)(CLI::App& parent);
 Command register_info(CLI::App& parent);     ///< cmd_info.cpp
 Command register_validate(CLI::App& parent); ///< cmd_validate.cpp
 Command register_convert(CLI::App& parent);  ///< cmd_convert.cpp
+Command register_filters(CLI::App& parent);  ///< cmd_filters.cpp
+Command register_help(CLI::App& parent);     ///< cmd_help.cpp
+Command register_optimize(CLI::App& parent); ///< cmd_optimize.cpp
+Command register_run(CLI::App& parent);      ///< cmd_run.cpp
 
 } // namespace aam::cli

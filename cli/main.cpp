@@ -1,7 +1,8 @@
-// aamopt: read, check and convert XVR AAM meshes. This file holds only the
+// aamopt: read, check, convert and optimize XVR AAM meshes. This file holds only the
 // subcommand table; each subcommand lives in cmd_<name>.cpp.
 #include "command.h"
 #include "exit_codes.h"
+#include "heap_tuning.h"
 #include "mesh_io.h"
 
 #include <aam/aamio.h>
@@ -16,18 +17,19 @@ namespace {
 
 /// The subcommands, in the order `aamopt --help` lists them.
 constexpr aam::cli::RegisterCommand kCommands[] = {
-    aam::cli::register_info,
-    aam::cli::register_validate,
-    aam::cli::register_convert,
+    aam::cli::register_info,     aam::cli::register_validate, aam::cli::register_convert,
+    aam::cli::register_optimize, aam::cli::register_run,      aam::cli::register_filters,
+    aam::cli::register_help,
 };
 
 } // namespace
 
 int main(int argc, char** argv) {
   using namespace aam::cli;
+  tune_heap();
   silence_openmesh();
 
-  CLI::App app{"aamopt: read, check and convert XVR AAM meshes (text and binary).", "aamopt"};
+  CLI::App app{"aamopt: read, check, convert and optimize XVR AAM meshes (text and binary).", "aamopt"};
   app.set_version_flag("--version",
                        fmt::format("aamopt {} (aamio {}.{}.{})", AAMOPT_VERSION, AAMIO_VERSION_MAJOR,
                                    AAMIO_VERSION_MINOR, AAMIO_VERSION_PATCH));
@@ -41,7 +43,9 @@ int main(int argc, char** argv) {
              "Examples:\n"
              "  aamopt info scene.aam\n"
              "  aamopt validate --strict assets/*.aam\n"
-             "  aamopt convert scene.aam scene.obj");
+             "  aamopt convert scene.aam scene.obj\n"
+             "  aamopt optimize scene.aam -o scene-opt.aam\n"
+             "  aamopt filters");
 
   try {
     app.parse(argc, argv);

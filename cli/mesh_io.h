@@ -26,6 +26,16 @@ Status read_mesh_document(const std::string& path, Format format, const std::str
 /// 0 as `vt` when the document has it; `binary` applies to PLY and STL.
 /// Floats are written with 9 significant digits, enough to read back the
 /// identical float.
-Status write_mesh_document(const Document& doc, const std::string& path, Format format, bool binary);
+///
+/// With `normals` (OBJ and PLY only; ignored for OFF and STL): the render
+/// normals, Object::normals where every group has them, else computed by
+/// the normals filter with its defaults (smoothing groups, or the 45-degree
+/// crease angle without SmGEnabled) on a copy. OBJ gets them per corner:
+/// one `vn` per distinct normal and `f v/vt/vn` (or `f v//vn`), positions
+/// unchanged. PLY stores normals per vertex only, so the vertices are first
+/// split by normal (the split filter without UVs): one PLY vertex per
+/// distinct (position, normal), with `nx ny nz`.
+Status write_mesh_document(const Document& doc, const std::string& path, Format format, bool binary,
+                           bool normals = true);
 
 } // namespace aam::cli

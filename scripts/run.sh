@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs `aamopt ARGS`. With no arguments
-# it runs the default job on the bundled sample scene (data/spec/boxes.aam).
+# it runs the default job on the bundled sample scene (see below).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -11,22 +11,30 @@ if (($# > 0)); then
   exec "$aamopt" "$@"
 fi
 
-# The default job: describe the sample scene, then round-trip it through the
-# binary encoding and back, and check nothing changed.
+# The default job, on the bundled sample scene: describe it, optimize it for
+# XVR with the render-ready pipeline (cleanup, weld, normals, split, reorder),
+# check the result, and show that a text -> binary -> text round trip of it is
+# exact.
 sample="$root/data/spec/boxes.aam"
+pipeline="$root/data/pipelines/render-ready.json"
 out="$root/build/sample-job"
 mkdir -p "$out"
 echo "== aamopt info $sample"
 "$aamopt" info "$sample"
 echo
-echo "== aamopt convert (text -> binary -> text)"
-"$aamopt" convert "$sample" "$out/boxes.bin.aam" --binary
-"$aamopt" convert "$out/boxes.bin.aam" "$out/boxes.aam"
-"$aamopt" convert "$sample" "$out/boxes.direct.aam"
-if cmp -s "$out/boxes.aam" "$out/boxes.direct.aam"; then
-  echo "round trip: $out/boxes.aam is identical byte for byte to a direct rewrite"
+echo "== aamopt run $pipeline"
+"$aamopt" run "$pipeline" "$sample" -o "$out/boxes.aam" --text --json "$out/report.json"
+echo
+echo "== aamopt validate (the optimized file)"
+"$aamopt" validate "$out/boxes.aam"
+echo
+echo "== round trip text -> binary -> text"
+"$aamopt" convert "$out/boxes.aam" "$out/boxes.bin.aam" --binary -q
+"$aamopt" convert "$out/boxes.bin.aam" "$out/boxes.again.aam" -q
+if cmp -s "$out/boxes.aam" "$out/boxes.again.aam"; then
+  echo "identical byte for byte: $out/boxes.again.aam"
 else
-  echo "round trip: MISMATCH between $out/boxes.aam and $out/boxes.direct.aam" >&2
+  echo "round trip: MISMATCH between $out/boxes.aam and $out/boxes.again.aam" >&2
   exit 1
 fi
-ls -l "$sample" "$out/boxes.bin.aam" "$out/boxes.aam" | awk '{print "  " $5 " bytes  " $9}'
+echo "report: $out/report.json"

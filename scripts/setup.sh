@@ -9,6 +9,8 @@ packages=(
   libtbb-dev libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libstb-dev libpng-dev libmeshoptimizer-dev libtinygltf-dev
   libbenchmark-dev libgtest-dev
+  # header-only Boost (exact rationals in the filter tests; CGAL needs it too)
+  libboost-dev
   # the fuzz target and its sanitizer replay
   clang libclang-rt-14-dev
 )

@@ -7,6 +7,7 @@ set(AAM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "Directory holding data/aam-real and data/raw (tests skip without it)")
 
 add_subdirectory(support)
+add_subdirectory(plugins) # test plugins for the host and CLI tests
 
 # aam_test(NAME SOURCES file... LIBS lib...)
 function(aam_test name)
@@ -35,3 +36,16 @@ foreach(t weld compact cleanup normals split reorder filter_invariants)
   aam_test(test_${t} SOURCES filters/test_${t}.cpp LIBS aam_filters)
 endforeach()
 aam_test(test_filter_host SOURCES filters/test_filter_host.cpp LIBS aam_filter_host aam_filters)
+add_dependencies(test_filter_host aam_test_plugins aamopt_filter_core)
+target_compile_definitions(test_filter_host PRIVATE AAM_TEST_PLUGIN_DIR="${AAM_TEST_PLUGIN_DIR}")
+# The CLI tests load the test plugins too (AAMOPT_PLUGIN_PATH) and need the
+# core plugin next to aamopt.
+add_dependencies(test_cli aam_test_plugins)
+target_compile_definitions(test_cli PRIVATE AAM_TEST_PLUGIN_DIR="${AAM_TEST_PLUGIN_DIR}")
+
+# The example plugin, built out of tree against an installed aamio and run by
+# the installed aamopt (see example_plugin_test.cmake).
+add_test(NAME example_plugin COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/example_plugin_test.cmake)
+set_tests_properties(example_plugin PROPERTIES LABELS example_plugin TIMEOUT 300)

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
@@ -59,8 +60,9 @@ std::string aamopt() {
   return aam::testing::binary_dir() + "/aamopt";
 }
 
-/// Runs aamopt with `args`, capturing stdout and stderr.
-Outcome run(const std::vector<std::string>& args) {
+/// Runs aamopt with `args`, capturing stdout and stderr. `env` entries
+/// (`NAME=value`) replace or add to this process's environment.
+Outcome run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
   Outcome result;
   int out_pipe[2], err_pipe[2];
   if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) {
@@ -82,8 +84,21 @@ Outcome run(const std::vector<std::string>& args) {
     argv.push_back(a.data());
   argv.push_back(nullptr);
 
+  std::vector<std::string> env_copy = env;
+  std::vector<char*> envp;
+  for (char** e = environ; *e; ++e) {
+    std::string entry = *e;
+    bool replaced = std::any_of(env.begin(), env.end(), [&](const std::string& o) {
+      return entry.compare(0, o.find('=') + 1, o, 0, o.find('=') + 1) == 0;
+    });
+    if (!replaced) envp.push_back(*e);
+  }
+  for (std::string& e : env_copy)
+    envp.push_back(e.data());
+  envp.push_back(nullptr);
+
   pid_t pid = -1;
-  int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
@@ -281,14 +296,15 @@ std::multiset<Tri> triangles_of_file(const std::string& path) {
 TEST(Cli, HelpListsCommandsAndExitCodes) {
   Outcome r = run({"--help"});
   ASSERT_EQ(r.code, 0) << describe(r);
-  for (const char* text : {"info", "validate", "convert", "0  success", "1  invalid input", "2  usage error",
-                           "3  I/O failure", "Examples:"})
+  for (const char* text :
+       {"info", "validate", "convert", "optimize", "run", "filters", "help", "0  success", "1  invalid input",
+        "2  usage error", "3  I/O failure", "130  cancelled", "Examples:"})
     EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
 TEST(Cli, EachCommandHasHelpWithAnExample) {
-  for (const char* command : {"info", "validate", "convert"}) {
+  for (const char* command : {"info", "validate", "convert", "optimize", "run", "filters", "help"}) {
     Outcome r = run({command, "--help"});
     EXPECT_EQ(r.code, 0) << command << "\n" << describe(r);
     EXPECT_NE(r.out.find("Example"), std::string::npos) << command << "\n" << r.out;
@@ -883,7 +899,8 @@ TEST(Cli, ObjExportWritesVerticesUvsAndFaces) {
   TempDir dir;
   std::string in = dir / "quad.aam", obj = dir / "quad.obj";
   write_file(in, kQuad);
-  Outcome r = run({"convert", in, obj});
+  // Without normals: OpenMesh's writer, `f v/vt` (normals: the next tests).
+  Outcome r = run({"convert", in, obj, "--no-normals"});
   ASSERT_EQ(r.code, 0) << describe(r);
   // OBJ keeps no smoothing groups: a note says so.
   EXPECT_NE(r.err.find("smoothing groups"), std::string::npos) << r.err;
@@ -917,6 +934,158 @@ TEST(Cli, ObjExportWritesVerticesUvsAndFaces) {
       EXPECT_EQ(uv.x, p.x);
       EXPECT_EQ(uv.y, p.y);
     }
+}
+
+/// A unit cube as AAM text: vertex v = x + 2y + 4z at (x, y, z), 12
+/// triangles wound outwards, two per face, face f with smoothing mask
+/// masks[f] (faces: bottom -Z, top +Z, front -Y, back +Y, left -X, right
+/// +X); no UVs, no material.
+std::string cube_aam(const std::array<int, 6>& masks) {
+  static const char* const kTriangles[6] = {"0 2 3|0 3 1", "4 5 7|4 7 6", "0 1 5|0 5 4",
+                                            "2 6 7|2 7 3", "0 4 6|0 6 2", "1 3 7|1 7 5"};
+  std::string s = "AAM_MESH\nMATERIALS\nMatCount: 0\nENDMATERIALS\nGEOMETRY SmGEnabled\nNObj: 1\n"
+                  "NFrames: 1\nAnimation_mode: None\nFrame: 0\n{\n\tObj: 0 Cube\n\tPar: -1\n\t{\n"
+                  "\tMatID: -1\n\tV_List: 8\n";
+  for (int v = 0; v < 8; ++v)
+    s += "\t\t" + std::to_string(v & 1) + " " + std::to_string((v >> 1) & 1) + " " + std::to_string(v >> 2) +
+         "\n";
+  s += "\tTV_List: 0\n\tI_List: 12 1\n\t\tNEWGROUP: 0\n";
+  for (int f = 0; f < 6; ++f) {
+    std::string two = kTriangles[f];
+    for (const std::string& t : {two.substr(0, two.find('|')), two.substr(two.find('|') + 1)})
+      s += "\t\tI: " + t + " " + std::to_string(masks[f]) + "\n";
+  }
+  return s + "\t\tENDGROUP\n\t}\n}\nENDGEOMETRY\n";
+}
+
+/// The numbers after `tag` on each line starting with `tag `.
+std::vector<std::array<double, 3>> obj_vectors(const std::vector<std::string>& lines,
+                                               const std::string& tag) {
+  std::vector<std::array<double, 3>> out;
+  for (const std::string& l : lines)
+    if (l.rfind(tag + " ", 0) == 0) {
+      std::istringstream in(l.substr(tag.size()));
+      std::array<double, 3> v{};
+      in >> v[0] >> v[1] >> v[2];
+      out.push_back(v);
+    }
+  return out;
+}
+
+TEST(Cli, ObjExportWritesPerCornerNormalsFromTheSmoothingGroups) {
+  TempDir dir;
+  std::string in = dir / "cube.aam", obj = dir / "cube.obj";
+  write_file(in, cube_aam({1, 2, 4, 8, 16, 32}));
+  Outcome r = run({"convert", in, obj});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  std::vector<std::string> lines = Outcome::lines(read_file(obj));
+  // No face shares a bit with another: every corner has its face's normal.
+  // The vertices stay the cube's 8; the normals are the 6 axis directions;
+  // faces are v//vn (no UV layer).
+  EXPECT_EQ(count_lines_matching(lines, "^v "), 8u);
+  EXPECT_EQ(count_lines_matching(lines, "^vt "), 0u);
+  EXPECT_EQ(count_lines_matching(lines, "^vn "), 6u);
+  EXPECT_EQ(count_lines_matching(lines, "^f [0-9]+//[0-9]+ [0-9]+//[0-9]+ [0-9]+//[0-9]+$"), 12u);
+  const auto v = obj_vectors(lines, "v"), vn = obj_vectors(lines, "vn");
+  std::set<std::array<double, 3>> axes;
+  for (const auto& n : vn)
+    axes.insert(n);
+  EXPECT_EQ(axes, (std::set<std::array<double, 3>>{
+                      {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}));
+  // Each face's three corners name the normal of the face's plane,
+  // computed here from its `v` lines: (b - a) x (c - a), axis-aligned.
+  size_t faces = 0;
+  for (const std::string& l : lines) {
+    if (l.rfind("f ", 0) != 0) continue;
+    ++faces;
+    std::istringstream in(l.substr(2));
+    std::array<size_t, 3> vi{}, ni{};
+    for (int k = 0; k < 3; ++k) {
+      std::string c;
+      in >> c;
+      vi[k] = std::stoul(c.substr(0, c.find('/'))) - 1;
+      ni[k] = std::stoul(c.substr(c.rfind('/') + 1)) - 1;
+    }
+    ASSERT_TRUE(vi[0] < v.size() && vi[1] < v.size() && vi[2] < v.size()) << l;
+    ASSERT_TRUE(ni[0] < vn.size() && ni[1] < vn.size() && ni[2] < vn.size()) << l;
+    std::array<double, 3> a = v[vi[0]], b = v[vi[1]], c = v[vi[2]], e1, e2, cross;
+    for (int i = 0; i < 3; ++i) {
+      e1[i] = b[i] - a[i];
+      e2[i] = c[i] - a[i];
+    }
+    cross = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(vn[ni[k]], cross) << l; // unit already: the cube's faces are unit squares
+  }
+  EXPECT_EQ(faces, 12u);
+
+  // Back to AAM: OBJ normals are ignored, positions and triangles come back.
+  std::string back = dir / "back.aam";
+  r = run({"convert", obj, back});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(triangles_of_file(back), triangles_of_file(in));
+  EXPECT_EQ(info_json(back)["objects"][0]["vertex_count"], 8);
+
+  // --no-normals: no vn, plain `f v v v`.
+  r = run({"convert", in, dir / "plain.obj", "--no-normals"});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  lines = Outcome::lines(read_file(dir / "plain.obj"));
+  EXPECT_EQ(count_lines_matching(lines, "^v "), 8u);
+  EXPECT_EQ(count_lines_matching(lines, "^vn "), 0u);
+  EXPECT_EQ(count_lines_matching(lines, "^f [0-9]+ [0-9]+ [0-9]+$"), 12u);
+
+  // One smoothing group on every face: at each cube corner the three faces
+  // bring 90 degrees each, so the normal is the diagonal (2p - 1)/sqrt3:
+  // 8 distinct normals, one per vertex.
+  std::string smooth = cube_aam({1, 1, 1, 1, 1, 1});
+  write_file(dir / "smooth.aam", smooth);
+  r = run({"convert", dir / "smooth.aam", dir / "smooth.obj"});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  lines = Outcome::lines(read_file(dir / "smooth.obj"));
+  EXPECT_EQ(count_lines_matching(lines, "^vn "), 8u);
+  const auto sv = obj_vectors(lines, "v"), svn = obj_vectors(lines, "vn");
+  for (const std::string& l : lines) {
+    if (l.rfind("f ", 0) != 0) continue;
+    std::istringstream in(l.substr(2));
+    for (std::string c; in >> c;) {
+      const auto& p = sv.at(std::stoul(c.substr(0, c.find('/'))) - 1);
+      const auto& n = svn.at(std::stoul(c.substr(c.rfind('/') + 1)) - 1);
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(n[i], (2 * p[i] - 1) / std::sqrt(3.0), 1e-6) << l;
+    }
+  }
+}
+
+TEST(Cli, PlyExportSplitsVerticesByNormal) {
+  TempDir dir;
+  std::string in = dir / "cube.aam";
+  write_file(in, cube_aam({1, 2, 4, 8, 16, 32}));
+  // Six faces with six normals: 3 normals at each of the 8 positions, so 24
+  // PLY vertices with nx ny nz; without normals the cube's 8.
+  for (const bool binary : {false, true}) {
+    std::string ply = dir / "cube.ply";
+    std::vector<std::string> args = {"convert", in, ply};
+    if (binary) args.push_back("--binary");
+    Outcome r = run(args);
+    ASSERT_EQ(r.code, 0) << describe(r);
+    std::string bytes = read_file(ply);
+    std::string header = bytes.substr(0, bytes.find("end_header"));
+    EXPECT_NE(header.find("element vertex 24\n"), std::string::npos) << header;
+    EXPECT_NE(header.find("property float nx\n"), std::string::npos) << header;
+    EXPECT_NE(header.find("element face 12\n"), std::string::npos) << header;
+    r = run({"convert", ply, dir / "back.aam"});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    EXPECT_EQ(triangles_of_file(dir / "back.aam"), triangles_of_file(in));
+  }
+  Outcome r = run({"convert", in, dir / "plain.ply", "--no-normals"});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  std::string plain = read_file(dir / "plain.ply");
+  EXPECT_NE(plain.find("element vertex 8\n"), std::string::npos);
+  EXPECT_EQ(plain.find("property float nx"), std::string::npos);
+  // --no-normals means nothing for the formats that get no normals.
+  r = run({"convert", in, dir / "x.stl", "--no-normals"});
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_FALSE(fs::exists(dir / "x.stl"));
 }
 
 TEST(Cli, ObjImportTriangulatesPolygons) {
@@ -983,6 +1152,785 @@ TEST(Cli, RealFilesConvertToObjWithEveryTriangle) {
     // All objects of frame 0 merge into one mesh, triangles unchanged.
     EXPECT_EQ(triangles_of_file(back), triangles_of_file(f));
   }
+}
+
+// ---- filters, help, optimize, run ------------------------------------------------
+//
+// The core plugin is found next to aamopt (the build root); the test plugins
+// of tests/plugins (test-plugins/good, bad) only through AAMOPT_PLUGIN_PATH,
+// which every run below sets explicitly, so a value in the calling
+// environment cannot change what loads.
+
+const std::string kTestPlugins = AAM_TEST_PLUGIN_DIR;
+const std::vector<std::string> kCoreOnly = {"AAMOPT_PLUGIN_PATH="};
+const std::vector<std::string> kWithTestPlugins = {"AAMOPT_PLUGIN_PATH=" + kTestPlugins + "/good"};
+const std::vector<std::string> kCoreIds = {"cleanup", "compact", "normals", "reorder", "split", "weld"};
+
+json filters_json(const std::vector<std::string>& env) {
+  Outcome r = run({"filters", "--json"}, env);
+  EXPECT_EQ(r.code, 0) << describe(r);
+  json j = json::parse(r.out, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << "not JSON: " << r.out;
+  return j;
+}
+
+const json* find_filter(const json& listing, const std::string& id) {
+  for (const json& f : listing["filters"])
+    if (f["id"] == id) return &f;
+  return nullptr;
+}
+
+/// Whether a JSON value has the natural type of a parameter type name.
+bool value_fits(const std::string& type, const json& v, const json& choices) {
+  if (type == "bool") return v.is_boolean();
+  if (type == "int") return v.is_number_integer();
+  if (type == "float" || type == "percentage") return v.is_number();
+  if (type == "enum")
+    return v.is_string() && choices.is_array() &&
+           std::find(choices.begin(), choices.end(), v) != choices.end();
+  if (type == "string" || type == "path") return v.is_string();
+  if (type == "color")
+    return v.is_array() && v.size() == 3 && std::all_of(v.begin(), v.end(), [](const json& c) {
+             return c.is_number() && c.get<double>() >= 0 && c.get<double>() <= 1;
+           });
+  return false;
+}
+
+TEST(CliFilters, JsonListsTheCoreFiltersWithTheirParameters) {
+  Outcome raw = run({"filters", "--json"}, kCoreOnly);
+  ASSERT_EQ(raw.code, 0) << describe(raw);
+  EXPECT_TRUE(raw.err.empty()) << "the core plugin must load without a message:\n" << raw.err;
+  json j = filters_json(kCoreOnly);
+  EXPECT_EQ(j["schema"], "aamopt-filters/1");
+  std::vector<std::string> ids;
+  for (const json& f : j["filters"])
+    ids.push_back(f["id"]);
+  EXPECT_EQ(ids, kCoreIds) << "exactly the core filters, sorted by id";
+  const std::set<std::string> categories = {"cleaning",    "normals",  "remeshing", "texture",
+                                            "compression", "lighting", "measure"};
+  const std::set<std::string> types = {"bool", "int",    "float", "percentage",
+                                       "enum", "string", "color", "path"};
+  for (const json& f : j["filters"]) {
+    SCOPED_TRACE(f["id"].get<std::string>());
+    EXPECT_EQ(f["plugin"], "core");
+    EXPECT_EQ(fs::weakly_canonical(f["library"].get<std::string>()),
+              fs::weakly_canonical(aam::testing::binary_dir() + "/aamopt_filter_core.so"));
+    EXPECT_FALSE(f["name"].get<std::string>().empty());
+    EXPECT_GT(f["description"].get<std::string>().size(), 40u) << "a description is a paragraph";
+    EXPECT_EQ(categories.count(f["category"].get<std::string>()), 1u) << f["category"];
+    ASSERT_TRUE(f["params"].is_array());
+    for (const json& p : f["params"]) {
+      SCOPED_TRACE(p["name"].get<std::string>());
+      for (const char* key : {"name", "type", "label", "help", "default", "min", "max", "choices"})
+        EXPECT_TRUE(p.contains(key)) << key;
+      const std::string type = p["type"];
+      EXPECT_EQ(types.count(type), 1u) << type;
+      EXPECT_TRUE(value_fits(type, p["default"], p["choices"])) << p.dump();
+      EXPECT_FALSE(p["help"].get<std::string>().empty());
+      if (!p["min"].is_null() && !p["max"].is_null()) {
+        EXPECT_LE(p["min"].get<double>(), p["max"].get<double>());
+      }
+      if (!p["min"].is_null()) {
+        EXPECT_GE(p["default"].get<double>(), p["min"].get<double>());
+      }
+      if (!p["max"].is_null()) {
+        EXPECT_LE(p["default"].get<double>(), p["max"].get<double>());
+      }
+      EXPECT_EQ(p["choices"].is_array(), type == "enum");
+    }
+  }
+  // The issue's weld: equal positions by default, or within a tolerance
+  // given as a percentage of the bounding-box diagonal.
+  const json* weld = find_filter(j, "weld");
+  ASSERT_NE(weld, nullptr);
+  const json* tolerance = nullptr;
+  for (const json& p : (*weld)["params"])
+    if (p["name"] == "tolerance") tolerance = &p;
+  ASSERT_NE(tolerance, nullptr) << weld->dump(2);
+  EXPECT_EQ((*tolerance)["type"], "percentage");
+  EXPECT_EQ((*tolerance)["default"], 0.0);
+  EXPECT_EQ((*tolerance)["min"], 0.0);
+  // The documented key order.
+  std::string text = raw.out;
+  size_t last = 0;
+  for (const char* k : {"\"schema\"", "\"filters\"", "\"plugins\"", "\"directories\"", "\"load_messages\""}) {
+    size_t at = text.find(k);
+    ASSERT_NE(at, std::string::npos) << k;
+    EXPECT_GT(at, last) << k;
+    last = at;
+  }
+  ASSERT_EQ(j["plugins"].size(), 1u);
+  EXPECT_EQ(j["plugins"][0]["name"], "core");
+  EXPECT_EQ(j["plugins"][0]["filter_count"], 6);
+  EXPECT_EQ(j["load_messages"], json::array());
+  EXPECT_EQ(fs::weakly_canonical(j["directories"][0].get<std::string>()),
+            fs::weakly_canonical(aam::testing::binary_dir()));
+}
+
+TEST(CliFilters, HumanListingShowsEveryFilterAndParameter) {
+  Outcome r = run({"filters"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  json j = filters_json(kCoreOnly);
+  std::vector<std::string> lines = r.out_lines();
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0].rfind("6 filters from 1 plugin", 0), 0u) << lines[0];
+  for (const json& f : j["filters"]) {
+    const std::string id = f["id"];
+    EXPECT_EQ(count_lines_matching(lines, "^" + id + ": .* \\[" + f["category"].get<std::string>() +
+                                              "\\] \\(plugin core\\)$"),
+              1u)
+        << id << "\n"
+        << r.out;
+    for (const json& p : f["params"])
+      EXPECT_EQ(count_lines_matching(lines, "^    " + p["name"].get<std::string>() + ": " +
+                                                p["type"].get<std::string>()),
+                1u)
+          << id << " " << p["name"] << "\n"
+          << r.out;
+  }
+}
+
+TEST(CliFilters, BrokenPluginsGetOneWarningEachAndTheRestLoads) {
+  TempDir dir;
+  write_file(dir / "aamopt_filter_junk.so", "not a shared library\n");
+  std::string bad = kTestPlugins + "/bad";
+  Outcome r = run({"filters", "--json"}, {"AAMOPT_PLUGIN_PATH=" + bad + ":" + dir.path().string() + ":" +
+                                          kTestPlugins + "/good:" + dir / "missing"});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  std::vector<std::string> err = r.err_lines();
+  // Six refused libraries in bad/, the junk file, the missing directory.
+  ASSERT_EQ(err.size(), 8u) << r.err;
+  for (const char* name : {"badabi", "badversion", "badflags", "badsize", "nosymbol", "nulltable"})
+    EXPECT_EQ(count_lines_matching(err, "^" + bad + "/aamopt_filter_" + name + "\\.so: warning: "), 1u)
+        << name << "\n"
+        << r.err;
+  EXPECT_EQ(count_lines_matching(err, "aamopt_filter_junk\\.so: warning: cannot load: "), 1u) << r.err;
+  EXPECT_EQ(count_lines_matching(err, "missing: warning: AAMOPT_PLUGIN_PATH names this directory"), 1u)
+      << r.err;
+  json j = json::parse(r.out);
+  for (const std::string& id : kCoreIds)
+    EXPECT_NE(find_filter(j, id), nullptr) << id;
+  const json* translate = find_filter(j, "test_translate");
+  ASSERT_NE(translate, nullptr);
+  EXPECT_EQ((*translate)["plugin"], "testgood");
+  EXPECT_EQ(find_filter(j, "bad_plugin_filter"), nullptr);
+  EXPECT_EQ(j["load_messages"].size(), 8u);
+}
+
+TEST(CliFilters, HelpDescribesOneFilter) {
+  Outcome r = run({"help", "weld"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(r.out.rfind("weld: ", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("aamopt_filter_core.so"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("    tolerance: percentage, default 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--filter weld:tolerance=0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"filter\":\"weld\",\"params\":{\"tolerance\":0.0"), std::string::npos) << r.out;
+  json one = json::parse(run({"help", "weld", "--json"}, kCoreOnly).out);
+  EXPECT_EQ(one, *find_filter(filters_json(kCoreOnly), "weld"));
+
+  r = run({"help", "wled"}, kCoreOnly);
+  EXPECT_EQ(r.code, 2) << describe(r);
+  ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+  EXPECT_NE(r.err.find("no filter 'wled' (loaded: cleanup, compact, normals, reorder, split, weld"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(run({"help"}, kCoreOnly).code, 2);
+}
+
+// ---- optimize -------------------------------------------------------------------
+
+json read_json(const std::string& path) {
+  json j = json::parse(read_file(path), nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << path << " is not JSON";
+  return j;
+}
+
+std::vector<std::string> step_ids(const json& report) {
+  std::vector<std::string> ids;
+  for (const json& s : report["steps"])
+    ids.push_back(s["filter"]);
+  return ids;
+}
+
+size_t entries_in(const fs::path& dir) {
+  return static_cast<size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+TEST(CliOptimize, UsageErrorsExitTwoAndWriteNothing) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam";
+  write_file(in, kQuad);
+  const std::vector<std::vector<std::string>> cases = {
+      {"optimize", in},                                    // no -o
+      {"optimize", in, "-o", in},                          // OUT = IN without --in-place
+      {"optimize", in, "-o", out, "--in-place"},           // --in-place with another OUT
+      {"optimize", in, "-o", out, "--split", "--compact"}, // exclusive
+      {"optimize", in, "-o", out, "--filter", "nosuch"},   // unknown filter
+      {"optimize", in, "-o", out, "--filter", "weld:tolerance=abc"},
+      {"optimize", in, "-o", out, "--filter", "weld:tolerence=1"},
+      {"optimize", in, "-o", out, "--filter", "weld:tolerance=-1"},
+      {"optimize", in, "-o", out, "--weld=abc"},
+      {"optimize", in, "-o", out, "--weld=1000"}, // beyond 100 %
+      {"optimize", in, "-o", dir / "o.obj"},      // optimize writes AAM only
+      {"optimize", in, "-o", out, "--binary", "--eol", "lf"},
+      {"optimize", in, "-o", out, "--precision", "21"},
+      {"optimize", in, "-o", out, "--json", in},  // the report over IN
+      {"optimize", in, "-o", out, "--json", out}, // the report over OUT
+      {"optimize", in, "-o", out, "--bogus"},
+  };
+  for (const auto& args : cases) {
+    Outcome r = run(args, kCoreOnly);
+    std::string cmd;
+    for (const auto& a : args)
+      cmd += " " + a;
+    EXPECT_EQ(r.code, 2) << cmd << "\n" << describe(r);
+    EXPECT_EQ(r.err_lines().size(), 1u) << cmd << "\n" << describe(r);
+    EXPECT_TRUE(r.out.empty()) << cmd << "\n" << describe(r);
+  }
+  EXPECT_EQ(entries_in(dir.path()), 1u) << "only quad.aam";
+  EXPECT_EQ(read_file(in), kQuad);
+}
+
+TEST(CliOptimize, DefaultRecipeIsCleanupWeldReorder) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam", report = dir / "r.json";
+  write_file(in, kQuad);
+  Outcome r = run({"optimize", in, "-o", out, "--json", report}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  std::vector<std::string> lines = r.out_lines();
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  EXPECT_EQ(lines[0].rfind("cleanup: ", 0), 0u) << r.out;
+  EXPECT_EQ(lines[1].rfind("weld: ", 0), 0u) << r.out;
+  EXPECT_EQ(lines[2].rfind("reorder: ", 0), 0u) << r.out;
+  EXPECT_EQ(lines[3], in + " -> " + out + " (AAM text, crlf): 1 object, 4 vertices, 2 triangles") << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err; // stderr is no terminal: no progress bar
+
+  json j = read_json(report);
+  EXPECT_EQ(j["schema"], "aamopt-report/1");
+  EXPECT_EQ(j["command"], "optimize");
+  EXPECT_EQ(j["pipeline"], nullptr);
+  EXPECT_EQ(step_ids(j), (std::vector<std::string>{"cleanup", "weld", "reorder"}));
+  // Each step ran with every parameter at the default `filters --json` lists.
+  json listing = filters_json(kCoreOnly);
+  for (const json& step : j["steps"]) {
+    SCOPED_TRACE(step["filter"].get<std::string>());
+    EXPECT_EQ(step["plugin"], "core");
+    EXPECT_EQ(step["status"], "ok");
+    EXPECT_EQ(step["message"], nullptr);
+    EXPECT_TRUE(step["outputs"].is_object());
+    EXPECT_FALSE(step["outputs"].empty());
+    const json* f = find_filter(listing, step["filter"]);
+    ASSERT_NE(f, nullptr);
+    json defaults = json::object();
+    for (const json& p : (*f)["params"])
+      defaults[p["name"].get<std::string>()] = p["default"];
+    EXPECT_EQ(step["params"], defaults);
+  }
+  // The quad has 4 distinct vertices and 2 triangles: nothing to weld.
+  EXPECT_EQ(j["input"]["file"], in);
+  EXPECT_EQ(j["input"]["triangle_count"], 2);
+  EXPECT_EQ(j["input"]["vertex_count"], 4);
+  EXPECT_EQ(j["output"]["file"], out);
+  EXPECT_EQ(j["output"]["encoding"], "text");
+  EXPECT_EQ(j["output"]["line_end"], "crlf");
+  EXPECT_EQ(j["output"]["precision"], nullptr);
+  EXPECT_EQ(j["output"]["bytes"], fs::file_size(out));
+  EXPECT_EQ(j["output"]["triangle_count"], 2);
+  EXPECT_EQ(j["output"]["vertex_count"], 4);
+  EXPECT_EQ(triangles_of_file(out), triangles_of_file(in));
+  // No timings anywhere: equal runs give equal reports (checked below too).
+  EXPECT_EQ(read_file(report).find("time"), std::string::npos);
+  EXPECT_EQ(read_file(report).find("seconds"), std::string::npos);
+  EXPECT_EQ(entries_in(dir.path()), 3u) << "IN, OUT and the report; no temporary left";
+}
+
+TEST(CliOptimize, StepsRunInTheFixedOrderWhateverTheFlagOrder) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam", report = dir / "r.json";
+  write_file(in, kQuad);
+  Outcome r =
+      run({"optimize", in, "-o", out, "--json", report, "--filter", "test_translate:dx=1", "--reorder",
+           "--split", "--filter", "test_params:tint=1,0.5,0,count=4", "--normals", "--weld=0.5", "--cleanup"},
+          kWithTestPlugins);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  json j = read_json(report);
+  EXPECT_EQ(step_ids(j), (std::vector<std::string>{"cleanup", "weld", "normals", "split", "reorder",
+                                                   "test_translate", "test_params"}));
+  EXPECT_EQ(j["steps"][1]["params"]["tolerance"], 0.5);
+  EXPECT_EQ(j["steps"][5]["params"]["dx"], 1.0);
+  // The color continued after its commas; count after it was still a key.
+  EXPECT_EQ(j["steps"][6]["params"]["tint"], json::array({1.0, 0.5, 0.0}));
+  EXPECT_EQ(j["steps"][6]["params"]["count"], 4);
+  EXPECT_EQ(j["steps"][6]["outputs"]["tint"], "1,0.5,0");
+  // One summary line per step, in the same order.
+  std::vector<std::string> lines = r.out_lines();
+  ASSERT_EQ(lines.size(), 8u) << r.out;
+  for (size_t i = 0; i < 7; ++i)
+    EXPECT_EQ(lines[i].rfind(j["steps"][i]["filter"].get<std::string>() + ": ", 0), 0u) << r.out;
+  EXPECT_EQ(lines[5],
+            "test_translate: moved " + std::to_string(j["output"]["vertex_count"].get<int>()) + " vertices");
+
+  // --compact instead of --split; --weld alone takes the default tolerance.
+  r = run({"optimize", in, "-o", out, "--json", report, "--compact", "--weld"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  j = read_json(report);
+  EXPECT_EQ(step_ids(j), (std::vector<std::string>{"weld", "compact"}));
+  EXPECT_EQ(j["steps"][0]["params"]["tolerance"], 0.0);
+}
+
+TEST(CliOptimize, FilterAloneReplacesTheDefaultRecipe) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam", report = dir / "r.json";
+  write_file(in, kQuad);
+  Outcome r = run({"optimize", in, "-o", out, "--json", report, "--filter", "test_translate:dx=2.5"},
+                  kWithTestPlugins);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(step_ids(read_json(report)), std::vector<std::string>{"test_translate"});
+  // Every vertex of the quad moved by 2.5 along x, nothing else changed.
+  aam::ReadResult a = aam::read_file(in), b = aam::read_file(out);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const auto& pa = a.document->objects[0].positions;
+  const auto& pb = b.document->objects[0].positions;
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_EQ(pb[i].x, pa[i].x + 2.5f) << i;
+    EXPECT_EQ(pb[i].y, pa[i].y) << i;
+  }
+  EXPECT_EQ(b.document->objects[0].groups[0].triangles.size(), 2u);
+}
+
+TEST(CliOptimize, RunsAreDeterministic) {
+  TempDir dir;
+  std::string in = dir / "quad.aam";
+  write_file(in, kQuad);
+  for (const char* name : {"a", "b"}) {
+    Outcome r = run({"optimize", in, "-o", dir / (std::string(name) + ".aam"), "--json",
+                     dir / (std::string(name) + ".json"), "--weld", "--normals", "--split", "--reorder"},
+                    kCoreOnly);
+    ASSERT_EQ(r.code, 0) << describe(r);
+  }
+  EXPECT_EQ(read_file(dir / "a.aam"), read_file(dir / "b.aam"));
+  json a = read_json(dir / "a.json"), b = read_json(dir / "b.json");
+  // Equal but for the output's name.
+  EXPECT_EQ(a["output"]["file"], dir / "a.aam");
+  a["output"].erase("file");
+  b["output"].erase("file");
+  EXPECT_EQ(a, b);
+}
+
+TEST(CliOptimize, AFailingStepWritesNothing) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam", report = dir / "r.json";
+  write_file(in, kQuad);
+  write_file(out, "old output\n"); // must survive
+  for (const char* filter : {"test_fail", "test_throw", "test_break"}) {
+    Outcome r =
+        run({"optimize", in, "-o", out, "--json", report, "--filter", "test_translate", "--filter", filter},
+            kWithTestPlugins);
+    EXPECT_EQ(r.code, 1) << filter << "\n" << describe(r);
+    ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+    EXPECT_EQ(r.err_lines()[0].rfind(in + ": error: " + filter + ": ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(out + " was not written"), std::string::npos) << r.err;
+    EXPECT_EQ(read_file(out), "old output\n") << filter;
+    EXPECT_FALSE(fs::exists(report)) << filter;
+  }
+  EXPECT_EQ(entries_in(dir.path()), 2u) << "no temporary file left";
+}
+
+TEST(CliOptimize, SigintCancelsWritesNothingAndExits130) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam", report = dir / "r.json";
+  write_file(in, kQuad);
+  write_file(out, "old output\n");
+  // test_interrupt sends its own process SIGINT, exactly as Ctrl-C would,
+  // then waits for its Progress to say stop.
+  Outcome r = run({"optimize", in, "-o", out, "--json", report, "--filter", "test_interrupt", "--filter",
+                   "test_translate"},
+                  kWithTestPlugins);
+  EXPECT_EQ(r.code, 130) << describe(r);
+  ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+  EXPECT_NE(r.err.find("test_interrupt: cancelled"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(out), "old output\n");
+  EXPECT_FALSE(fs::exists(report));
+  EXPECT_TRUE(r.out.empty()) << "test_translate must not have run:\n" << r.out;
+  EXPECT_EQ(read_file(in), kQuad);
+}
+
+TEST(CliOptimize, OutputOptionsAndInPlace) {
+  TempDir dir;
+  std::string in = dir / "quad.aam";
+  write_file(in, kQuad);
+  ASSERT_EQ(run({"optimize", in, "-o", dir / "b.aam", "--binary", "-q"}, kCoreOnly).code, 0);
+  EXPECT_EQ(read_file(dir / "b.aam").rfind("BINARY", 0), 0u);
+  Outcome r =
+      run({"optimize", in, "-o", dir / "lf.aam", "--eol", "lf", "--precision", "4", "--quiet"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_TRUE(r.out.empty() && r.err.empty()) << describe(r);
+  std::string lf = read_file(dir / "lf.aam");
+  EXPECT_EQ(lf.find('\r'), std::string::npos);
+  EXPECT_NE(lf.find("1.0000"), std::string::npos) << lf;
+  // --json - prints the report on stdout, and nothing else goes there.
+  r = run({"optimize", in, "-o", dir / "s.aam", "--json", "-"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(json::parse(r.out)["output"]["file"], dir / "s.aam");
+  // --in-place without -o rewrites IN.
+  std::string before = read_file(in);
+  r = run({"optimize", in, "--in-place", "--binary"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(read_file(in).rfind("BINARY", 0), 0u);
+  EXPECT_NE(read_file(in), before);
+}
+
+TEST(CliOptimize, InvalidAndMissingInputs) {
+  TempDir dir;
+  write_file(dir / "bad.aam", quad_with("I: 0 2 3 1", "I: 0 2 9 1"));
+  Outcome r = run({"optimize", dir / "bad.aam", "-o", dir / "o.aam"}, kCoreOnly);
+  EXPECT_EQ(r.code, 1) << describe(r);
+  EXPECT_TRUE(is_error_at(r.err_lines().at(0), dir / "bad.aam", 29)) << r.err;
+  r = run({"optimize", dir / "missing.aam", "-o", dir / "o.aam"}, kCoreOnly);
+  EXPECT_EQ(r.code, 3) << describe(r);
+  r = run({"optimize", dir / "bad.aam", "-o", dir / "no/such/o.aam"}, kCoreOnly);
+  EXPECT_EQ(r.code, 3) << describe(r);
+  EXPECT_FALSE(fs::exists(dir / "o.aam"));
+}
+
+/// Runs aamopt with stderr on a pseudo-terminal (stdout to /dev/null) and
+/// returns what the terminal received, or nothing when no pty is available.
+std::optional<std::string> run_with_terminal_stderr(const std::vector<std::string>& args,
+                                                    const std::vector<std::string>& env) {
+  int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) return std::nullopt;
+  std::string slave_name = ::ptsname(master);
+  int slave = ::open(slave_name.c_str(), O_RDWR | O_NOCTTY);
+  int devnull = ::open("/dev/null", O_WRONLY);
+  if (slave < 0 || devnull < 0) return std::nullopt;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, devnull, 1);
+  posix_spawn_file_actions_adddup2(&actions, slave, 2);
+  posix_spawn_file_actions_addclose(&actions, master);
+  std::string program = aamopt();
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv = {program.data()};
+  for (std::string& a : copy)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_copy = env;
+  std::vector<char*> envp;
+  for (char** e = environ; *e; ++e)
+    if (std::string(*e).rfind("AAMOPT_PLUGIN_PATH=", 0) != 0) envp.push_back(*e);
+  for (std::string& e : env_copy)
+    envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid = -1;
+  int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(slave);
+  ::close(devnull);
+  std::string out;
+  if (spawned == 0) {
+    char buf[4096];
+    for (;;) { // EIO once the child has closed the terminal
+      ssize_t n = ::read(master, buf, sizeof buf);
+      if (n > 0)
+        out.append(buf, static_cast<size_t>(n));
+      else if (n < 0 && errno == EINTR)
+        continue;
+      else
+        break;
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  ::close(master);
+  return out;
+}
+
+TEST(CliOptimize, AProgressBarOnlyOnATerminal) {
+  TempDir dir;
+  std::string in = dir / "quad.aam";
+  write_file(in, kQuad);
+  std::optional<std::string> tty = run_with_terminal_stderr({"optimize", in, "-o", dir / "o.aam"}, kCoreOnly);
+  if (!tty) GTEST_SKIP() << "no pseudo-terminal available";
+  // One bar per step of the default recipe, each ending at 100 % and erased.
+  for (const char* step : {"[1/3] cleanup", "[2/3] weld", "[3/3] reorder"})
+    EXPECT_NE(tty->find(step), std::string::npos) << step << "\n" << *tty;
+  EXPECT_NE(tty->find("100%"), std::string::npos) << *tty;
+  EXPECT_EQ(tty->substr(tty->size() - 4), "\r\033[K") << "the bar is erased at the end";
+  // --quiet: nothing on the terminal.
+  tty = run_with_terminal_stderr({"optimize", in, "-o", dir / "o.aam", "-q"}, kCoreOnly);
+  ASSERT_TRUE(tty);
+  EXPECT_EQ(*tty, "");
+}
+
+// ---- optimize on the real files: the same surfaces ------------------------------
+
+using Vec = std::array<float, 3>;
+using Corners = std::array<Vec, 3>;
+
+/// The triangles of an OBJ file as position triples. Faces are `f a b c`
+/// with `a` as `v`, `v/vt`, `v/vt/vn` or `v//vn`, indices from 1 or
+/// negative (relative); any other face size fails the test.
+std::vector<Corners> obj_triangles(const std::string& path) {
+  std::vector<Vec> v;
+  std::vector<Corners> out;
+  std::istringstream in(read_file(path));
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v") {
+      std::string x, y, z;
+      ls >> x >> y >> z;
+      // strtof: the nearest float to the text, which is the float written
+      // (OpenMesh prints 9 significant digits, enough to identify it).
+      v.push_back({std::strtof(x.c_str(), nullptr), std::strtof(y.c_str(), nullptr),
+                   std::strtof(z.c_str(), nullptr)});
+    } else if (tag == "f") {
+      std::vector<long> idx;
+      for (std::string c; ls >> c;) {
+        long i = std::strtol(c.c_str(), nullptr, 10); // up to the first '/'
+        idx.push_back(i < 0 ? static_cast<long>(v.size()) + i : i - 1);
+      }
+      if (idx.size() != 3) {
+        ADD_FAILURE() << path << ": a face with " << idx.size() << " corners: " << line;
+        continue;
+      }
+      Corners t;
+      for (int k = 0; k < 3; ++k) {
+        if (idx[k] < 0 || idx[k] >= static_cast<long>(v.size())) {
+          ADD_FAILURE() << path << ": index out of range: " << line;
+          return out;
+        }
+        t[k] = v[static_cast<size_t>(idx[k])];
+      }
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+/// A triangle rotated so that its smallest corner comes first: the same
+/// triangle with the same winding compares equal whatever corner a filter
+/// lists first. Winding is kept on purpose: XVR culls back faces, so a
+/// flipped triangle would not render the same surface.
+Corners normalized(Corners t) {
+  std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  return t;
+}
+
+/// An exact integer form of a float triple set: x = m * 2^(e - 24) with an
+/// integer mantissa m, all scaled by 2^-E for the smallest exponent E.
+/// Whether the corners are exactly collinear (two or three coinciding
+/// included) -- the triangles weld drops as degenerate -- decided without
+/// rounding: the cross product's components compare products of 128-bit
+/// integers. Fails the test when the exponents span too much for 128 bits.
+bool exactly_collinear(const Corners& t) {
+  int min_e = INT32_MAX, max_e = INT32_MIN;
+  for (const Vec& p : t)
+    for (float c : p)
+      if (c != 0.0f) {
+        int e;
+        std::frexp(c, &e);
+        min_e = std::min(min_e, e);
+        max_e = std::max(max_e, e);
+      }
+  if (min_e == INT32_MAX) return true; // all at the origin
+  if (max_e - min_e > 36) {
+    ADD_FAILURE() << "coordinates too far apart in magnitude to decide collinearity exactly";
+    return false;
+  }
+  // Each coordinate: |m| < 2^24 shifted by at most 36: below 2^60; edges
+  // below 2^61; products below 2^122: no overflow.
+  auto integer = [&](float c) -> __int128 {
+    if (c == 0.0f) return 0;
+    int e;
+    double m = std::frexp(c, &e); // c = m * 2^e, 0.5 <= |m| < 1
+    __int128 mantissa = static_cast<__int128>(std::ldexp(m, 24));
+    return mantissa << (e - min_e);
+  };
+  __int128 q[3][3];
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 3; ++a)
+      q[k][a] = integer(t[k][a]);
+  __int128 u[3], w[3];
+  for (int a = 0; a < 3; ++a) {
+    u[a] = q[1][a] - q[0][a];
+    w[a] = q[2][a] - q[0][a];
+  }
+  return u[1] * w[2] == u[2] * w[1] && u[2] * w[0] == u[0] * w[2] && u[0] * w[1] == u[1] * w[0];
+}
+
+struct Surface {
+  std::multiset<Corners> solid;      ///< triangles with an interior
+  std::multiset<Corners> degenerate; ///< exactly collinear corners
+};
+
+Surface surface_of_obj(const std::string& path) {
+  Surface s;
+  for (const Corners& t : obj_triangles(path))
+    (exactly_collinear(t) ? s.degenerate : s.solid).insert(normalized(t));
+  return s;
+}
+
+TEST(CliOptimize, CollinearityIsDecidedExactly) {
+  // The checker itself: a sliver whose cross product underflows in float
+  // is not collinear; points on a line through non-representable
+  // directions are.
+  EXPECT_TRUE(exactly_collinear({Vec{0, 0, 0}, Vec{1, 1, 1}, Vec{2, 2, 2}}));
+  EXPECT_TRUE(exactly_collinear({Vec{0.1f, 0.2f, 0.3f}, Vec{0.1f, 0.2f, 0.3f}, Vec{5, 6, 7}}));
+  EXPECT_TRUE(exactly_collinear({Vec{0.25f, 0, 0}, Vec{0.5f, 0, 0}, Vec{1024, 0, 0}}));
+  EXPECT_FALSE(exactly_collinear({Vec{0, 0, 0}, Vec{1, 0, 0}, Vec{0.5f, 1e-7f, 0}}));
+  EXPECT_FALSE(exactly_collinear({Vec{0, 0, 0}, Vec{1, 1, 1}, Vec{2, 2, std::nextafter(2.0f, 3.0f)}}));
+}
+
+/// Runs `args` (optimize with step flags) on every real file and checks the
+/// output: it reads back, validates, has no more triangles than the input,
+/// and its OBJ export has the same triangles with an interior as the
+/// input's (as position triples, winding kept; exact floats, since weld at
+/// tolerance 0 merges only equal positions and no filter moves a vertex).
+/// Triangles with exactly collinear corners may be dropped (weld removes
+/// them); none may appear, and in files without Full animation none may
+/// stay (they are collinear in every frame there).
+void optimize_real_files_keeps_surfaces(const std::vector<std::string>& step_flags) {
+  TempDir dir;
+  for (const std::string& f : aam::testing::real_files()) {
+    std::string flags;
+    for (const std::string& s : step_flags)
+      flags += " " + s;
+    SCOPED_TRACE(f + flags);
+    const std::string before = read_file(f);
+    std::string out = dir / "out.aam";
+    std::vector<std::string> args = {"optimize", f, "-o", out};
+    args.insert(args.end(), step_flags.begin(), step_flags.end());
+    Outcome r = run(args, kCoreOnly);
+    ASSERT_EQ(r.code, 0) << describe(r);
+    EXPECT_EQ(read_file(f), before) << "the input changed";
+
+    aam::ReadResult in_doc = aam::read_file(f), out_doc = aam::read_file(out);
+    ASSERT_TRUE(out_doc.ok()) << out_doc.error()->format();
+    ASSERT_TRUE(in_doc.ok());
+    EXPECT_TRUE(out_doc.diagnostics.empty()) << out_doc.diagnostics[0].format();
+    EXPECT_EQ(aam::check_document(*out_doc.document), "");
+    Outcome v = run({"validate", "--strict", out});
+    EXPECT_EQ(v.code, 0) << describe(v);
+    EXPECT_LE(out_doc.document->triangle_count(), in_doc.document->triangle_count());
+
+    ASSERT_EQ(run({"convert", f, dir / "in.obj"}).code, 0);
+    ASSERT_EQ(run({"convert", out, dir / "out.obj"}).code, 0);
+    Surface a = surface_of_obj(dir / "in.obj"), b = surface_of_obj(dir / "out.obj");
+    EXPECT_EQ(a.solid.size() + a.degenerate.size(), in_doc.document->triangle_count())
+        << "the OBJ lost triangles";
+    EXPECT_EQ(b.solid.size() + b.degenerate.size(), out_doc.document->triangle_count());
+    EXPECT_FALSE(a.solid.empty());
+    EXPECT_TRUE(a.solid == b.solid) << a.solid.size() << " solid triangles in the input, " << b.solid.size()
+                                    << " in the output";
+    EXPECT_TRUE(
+        std::includes(a.degenerate.begin(), a.degenerate.end(), b.degenerate.begin(), b.degenerate.end()))
+        << "the output has degenerate triangles the input has not";
+    if (in_doc.document->animation_mode != aam::AnimationMode::Full) {
+      EXPECT_TRUE(b.degenerate.empty()) << b.degenerate.size() << " degenerate triangles kept";
+    }
+  }
+}
+
+TEST(CliOptimize, RealFilesWithTheDefaultRecipeKeepTheirSurfaces) {
+  AAM_REQUIRE_REAL_FILES();
+  optimize_real_files_keeps_surfaces({});
+}
+
+TEST(CliOptimize, RealFilesWithEveryStepKeepTheirSurfaces) {
+  AAM_REQUIRE_REAL_FILES();
+  optimize_real_files_keeps_surfaces({"--cleanup", "--weld", "--normals", "--split", "--reorder"});
+  optimize_real_files_keeps_surfaces({"--weld", "--compact", "--reorder", "--binary"});
+}
+
+// ---- run ------------------------------------------------------------------------
+
+TEST(CliRun, APipelineRunsItsStepsAndOutputSettings) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam", report = dir / "r.json", pipe = dir / "p.json";
+  write_file(in, kQuad);
+  write_file(pipe, R"({
+    "schema": "aamopt-pipeline/1",
+    "steps": [
+      {"filter": "test_translate", "params": {"dx": 2}},
+      {"filter": "weld", "params": {"tolerance": 0}},
+      {"filter": "test_translate", "params": {"dx": -0.5}}
+    ],
+    "output": {"encoding": "binary"}
+  })");
+  Outcome r = run({"run", pipe, in, "-o", out, "--json", report}, kWithTestPlugins);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(read_file(out).rfind("BINARY", 0), 0u) << "the pipeline asks for binary";
+  json j = read_json(report);
+  EXPECT_EQ(j["command"], "run");
+  EXPECT_EQ(j["pipeline"], pipe);
+  EXPECT_EQ(step_ids(j), (std::vector<std::string>{"test_translate", "weld", "test_translate"}));
+  EXPECT_EQ(j["steps"][2]["params"]["dx"], -0.5);
+  EXPECT_EQ(j["output"]["encoding"], "binary");
+  EXPECT_EQ(j["output"]["line_end"], nullptr);
+  aam::ReadResult a = aam::read_file(in), b = aam::read_file(out);
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (size_t i = 0; i < 4; ++i)
+    EXPECT_EQ(b.document->objects[0].positions[i].x, a.document->objects[0].positions[i].x + 1.5f) << i;
+
+  // The command line wins over the pipeline's "output".
+  r = run({"run", pipe, in, "-o", out, "--text", "--eol", "lf"}, kWithTestPlugins);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(read_file(out).rfind("AAM_MESH\n", 0), 0u);
+}
+
+TEST(CliRun, BadPipelinesAreUsageErrorsNamingTheStepAndKey) {
+  TempDir dir;
+  std::string in = dir / "quad.aam", out = dir / "o.aam", pipe = dir / "p.json";
+  write_file(in, kQuad);
+  struct Case {
+    std::string text, expected; // expected: the error line after "p.json"
+  };
+  const std::vector<Case> cases = {
+      {"{\n  \"schema\": \"aamopt-pipeline/1\",\n  \"steps\": [,]\n}", ":3:13: error: "},
+      {R"({"schema": "aamopt-pipeline/1", "steps": [{"filter": "wled"}]})",
+       ": error: steps[0]: no filter 'wled'"},
+      {R"({"schema": "aamopt-pipeline/1", "steps": [{"filter": "weld"}, {"filter": "weld", "params": {"tolerance": 500}}]})",
+       ": error: steps[1]: weld: tolerance must be in 0..100, got 500"},
+      {R"({"schema": "aamopt-pipeline/1", "steps": [{"filter": "weld", "params": {"tolerance": "0.5"}}]})",
+       ": error: steps[0]: weld: tolerance takes a number, got a string"},
+      {R"({"schema": "aamopt-pipeline/1", "steps": [{"filter": "normals", "params": {"weighting": "mean"}}]})",
+       ": error: steps[0]: normals: weighting must be one of angle, area, got 'mean'"},
+      {R"({"schema": "aamopt-pipeline/0", "steps": []})",
+       ": error: schema \"aamopt-pipeline/0\" is not supported"},
+  };
+  for (const Case& c : cases) {
+    write_file(pipe, c.text);
+    Outcome r = run({"run", pipe, in, "-o", out}, kCoreOnly);
+    EXPECT_EQ(r.code, 2) << c.text << "\n" << describe(r);
+    ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+    EXPECT_EQ(r.err_lines()[0].rfind(pipe + c.expected, 0), 0u) << r.err;
+  }
+  Outcome r = run({"run", dir / "missing.json", in, "-o", out}, kCoreOnly);
+  EXPECT_EQ(r.code, 3) << describe(r);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliRun, TheExamplePipelinesRunOnTheSpecAndRealFiles) {
+  std::vector<std::string> pipelines;
+  for (const auto& e : fs::directory_iterator(aam::testing::data_dir() + "/pipelines"))
+    if (e.path().extension() == ".json") pipelines.push_back(e.path().string());
+  ASSERT_FALSE(pipelines.empty());
+  std::vector<std::string> inputs = aam::testing::real_files();
+  for (const auto& e : fs::directory_iterator(aam::testing::data_dir() + "/spec"))
+    inputs.push_back(e.path().string());
+  TempDir dir;
+  for (const std::string& p : pipelines)
+    for (const std::string& f : inputs) {
+      SCOPED_TRACE(p + " on " + f);
+      Outcome r = run({"run", p, f, "-o", dir / "o.aam", "-q"}, kCoreOnly);
+      ASSERT_EQ(r.code, 0) << describe(r);
+      EXPECT_EQ(run({"validate", "--strict", dir / "o.aam"}).code, 0);
+    }
 }
 
 } // namespace

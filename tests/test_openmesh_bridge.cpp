@@ -666,6 +666,26 @@ TEST(FromOpenMesh, VertexColorsFollowTheirVertices) {
   EXPECT_EQ((*back.colors)[7].b, 0.0f);
 }
 
+TEST(FromOpenMesh, ClearsNormalsSinceTheGroupsAreRebuilt) {
+  // The mesh carries no normals, so normals from before would index corners
+  // that no longer exist; from_openmesh drops them (the normals filter
+  // computes them again).
+  const Document doc;
+  Object o = cube(-1, 0, false);
+  o.normals = {aam::Vec3{0, 0, 1}};
+  for (Group& g : o.groups)
+    g.normal_indices.assign(g.triangles.size(), {0, 0, 0});
+  Mesh mesh = aam::to_openmesh(doc, o);
+  Object back = o;
+  aam::from_openmesh(mesh, doc, back);
+  EXPECT_TRUE(back.normals.empty());
+  for (const Group& g : back.groups)
+    EXPECT_TRUE(g.normal_indices.empty());
+  Document check;
+  check.objects.push_back(back);
+  EXPECT_EQ(aam::check_document(check), "");
+}
+
 // ---- real files -------------------------------------------------------------
 
 TEST(RealFiles, EveryObjectRoundTripsExactly) {

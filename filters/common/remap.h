@@ -41,4 +41,30 @@ std::vector<char> used_tex_coords(const Object& object);
 /// the number kept in `*kept`.
 std::vector<uint32_t> compacting_remap(const std::vector<char>& used, size_t* kept);
 
+/// Classes of equal vertices: classes[v] == classes[w] exactly when vertices
+/// v and w have the same frame-0 position and, with `every_frame`, the same
+/// position in every Full frame, and, with `with_colors`, the same per-vertex
+/// color (only when C_List has one color per vertex). Values compare as
+/// numbers (0.0 equals -0.0), not as bits. Classes are numbered from 0 in the
+/// order of their first vertex; `*count` gets their number.
+/// Cost: one pass per frame over the vertices with a flat hash table (no node
+/// allocation); 16 to 32 bytes of scratch per vertex (a table at most half
+/// full) besides the result.
+std::vector<uint32_t> vertex_classes(const Object& object, bool every_frame, bool with_colors, size_t* count);
+
+/// Classes of equal values, as vertex_classes does for vertices: for texture
+/// vertices (TV_List) and normals. classes[i] == classes[j] exactly when
+/// values[i] and values[j] are equal as numbers (0.0 equals -0.0); classes
+/// are numbered from 0 in the order of their first item; `*count` gets their
+/// number. Cost: one pass with the same flat hash table.
+std::vector<uint32_t> value_classes(const std::vector<Vec2>& values, size_t* count);
+std::vector<uint32_t> value_classes(const std::vector<Vec3>& values, size_t* count);
+
+/// Rebuilds the vertex list the other way round from remap_vertices: new
+/// vertex i is a copy of old vertex `source[i]` (one old vertex may give
+/// several new ones). Positions of every Full frame and per-vertex colors
+/// follow. The triangles are not touched: the caller rewrites their indices.
+/// Must: every source[i] < the old vertex count.
+void gather_vertices(Object& object, const std::vector<uint32_t>& source);
+
 } // namespace aam::filters

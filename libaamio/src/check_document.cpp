@@ -85,9 +85,16 @@ std::string check_document(const Document& doc) {
     if ((o.pivot && !all_finite(o.pivot->data(), 7)) || (o.transform && !all_finite(o.transform->data(), 15)))
       return p + ": Piv: or TM: is not finite";
     const size_t nv = o.positions.size(), nt = o.tex_coords.size();
+    const Material* material = find_material(doc, o.material_id);
     for (size_t g = 0; g < o.groups.size(); ++g) {
       const Group& grp = o.groups[g];
       const std::string q = p + ".groups[" + std::to_string(g) + "]";
+      // As the reader: a multi-material needs sub-materials, and a group id
+      // must not be negative (XVR wraps ids >= NSubs, not negative ones).
+      if (material && material->is_multi()) {
+        if (material->sub_materials->empty()) return q + ": its multi-material has no sub-materials";
+        if (grp.id < 0) return q + ": negative id " + std::to_string(grp.id) + " on a multi-material";
+      }
       if (!grp.tex[0].empty() && grp.tex[0].size() != grp.triangles.size())
         return q + ": tex[0] does not have one entry per triangle";
       if (!grp.tex[1].empty() && grp.tex[1].size() != grp.triangles.size())

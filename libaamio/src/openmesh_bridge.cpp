@@ -593,6 +593,9 @@ void export_object(OpenMesh::IO::BaseExporter& exporter, const ExportSettings& s
   object.frame_positions = std::move(frame_positions);
   object.tex_coords = std::move(tex_coords);
   object.groups = std::move(groups);
+  // The mesh carries no normals (the groups above have no normal_indices),
+  // and the old ones would name corners that may be gone: clear them.
+  object.normals.clear();
 }
 
 } // namespace detail

@@ -80,7 +80,7 @@ public:
   static ParamSet defaults(const FilterInfo& info);
 
   std::string set(const FilterInfo& info, std::string_view name, ParamValue value);
-  /// Parses `text` as the parameter's type: "true"/"false"/"1"/"0"/"yes"/"no"
+  /// Parses `text` as the parameter's type: "true"/"false", "1"/"0", "yes"/"no" or "on"/"off"
   /// for bool, decimal for int, float (also "0.5%" for a percentage), one of
   /// the choices for enum, "r,g,b" or "#rrggbb" for color, anything for
   /// string and path.

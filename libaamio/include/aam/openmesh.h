@@ -134,6 +134,9 @@ Mesh to_openmesh(const Document& doc, const Object& object, BridgeStats* stats =
 /// group); their triangles are in face order. UV layers map back to TI
 /// streams through the object's material, the inverse of to_openmesh.
 ///
+/// Object::normals are cleared (the mesh carries none, and the groups come
+/// back without normal_indices): run the normals filter again if needed.
+///
 /// Frames: a `Full` document gets `frame_labels.size() - 1` frames, from
 /// "aam:frame<k>" where present, else copies of frame 0; other documents get
 /// none. Per-vertex colors (C_List) holding one color per old vertex follow

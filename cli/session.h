@@ -1,0 +1,61 @@
+// A filter session, shared by `optimize` and `run` (glTF-Transform's
+// Session): check the command line, read IN, run the steps through the
+// host, write OUT atomically, print one summary line per step and write the
+// report. The commands only decide which steps run.
+#pragma once
+
+#include "host/pipeline.h"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace aam::cli {
+
+/// The output options of `optimize` and `run`, as `convert` has them.
+struct OutputFlags {
+  std::string out;    ///< -o OUT
+  std::string report; ///< --json REPORT ("-" = stdout)
+  bool binary = false;
+  bool text = false;
+  std::string eol = "crlf";
+  int precision = -1;
+  bool in_place = false;
+  bool quiet = false;
+  // Which of the above were given (filled from the CLI11 counts before run).
+  bool eol_given = false, precision_given = false;
+};
+
+/// The options added by add_output_options, for filling the *_given flags.
+struct OutputOptions {
+  CLI::Option* eol = nullptr;
+  CLI::Option* precision = nullptr;
+};
+
+/// Adds -o, --json, --binary, --text, --eol, --precision, --in-place, -q.
+OutputOptions add_output_options(CLI::App* app, OutputFlags& flags);
+
+/// Copies the counts of `options` into `flags` and lower-cases --eol.
+void finish_output_flags(const OutputOptions& options, OutputFlags& flags);
+
+/// The help paragraph shared by both commands: output, in-place, report, exit codes.
+const char* session_help();
+
+struct SessionRequest {
+  std::string command; ///< "optimize" or "run", for messages and the report
+  std::string in;
+  OutputFlags flags;
+  std::vector<host::Step> steps;
+  host::OutputSettings output; ///< a pipeline's "output" (command-line flags win)
+  std::string pipeline;        ///< the pipeline file, "" for optimize
+};
+
+/// Runs the session; returns an ExitCode (exit_codes.h).
+int run_session(const SessionRequest& request);
+
+/// Prints `aamopt COMMAND: error: MESSAGE (see aamopt COMMAND --help)` and
+/// returns kExitUsage.
+int usage_error(const std::string& command, const std::string& message);
+
+} // namespace aam::cli
