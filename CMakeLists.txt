@@ -5,6 +5,7 @@ project(aamopt VERSION 0.1.0 LANGUAGES CXX)
 #   libaamio/  document model, text/binary reader and writer, OpenMesh bridge
 #   filters/   filter plugins run by the aamopt host
 #   cli/       the aamopt command line (a thin layer over the libraries)
+#   measure/   surface distances and UV stretch (CGAL), for compare, tests, benchmarks
 #   tests/ bench/ fuzz/   GoogleTest suites, benchmarks, libFuzzer target
 
 set(CMAKE_CXX_STANDARD 17)
@@ -50,6 +51,8 @@ find_package(Threads REQUIRED)
 add_subdirectory(libaamio)
 add_subdirectory(filters)
 add_subdirectory(cli)
+# measure/ finds CGAL, which must come after every other find_package.
+add_subdirectory(measure)
 
 enable_testing() # also for the fuzz replay test in fuzz/
 if(AAM_BUILD_TESTS)

@@ -5,6 +5,7 @@ add_executable(aamopt
   cmd_info.cpp
   cmd_validate.cpp
   cmd_convert.cpp
+  cmd_compare.cpp
   cmd_optimize.cpp
   cmd_run.cpp
   cmd_filters.cpp
@@ -14,7 +15,9 @@ add_executable(aamopt
   session.cpp
   formats.cpp
   input.cpp
+  lod_chain.cpp
   messages.cpp
+  measure_json.cpp
   mesh_io.cpp
   output.cpp
   summary.cpp
@@ -22,7 +25,7 @@ add_executable(aamopt
 # aam_filters (static): only for `convert`'s OBJ/PLY normals, which call the
 # normals and split functions directly (the linker takes just those objects);
 # filters are still run only through plugins.
-target_link_libraries(aamopt PRIVATE aamio aamio_openmesh aam_filter_host aam_filters CLI11::CLI11 fmt::fmt
+target_link_libraries(aamopt PRIVATE aamio aamio_openmesh aam_filter_host aam_filters aam_measure CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json aam_warnings)
 target_compile_definitions(aamopt PRIVATE AAMOPT_VERSION="${PROJECT_VERSION}")
 # Built into the build root (CMAKE_RUNTIME_OUTPUT_DIRECTORY), next to the

@@ -23,6 +23,7 @@ using RegisterCommand = Command (*)(CLI::App& parent);
 Command register_info(CLI::App& parent);     ///< cmd_info.cpp
 Command register_validate(CLI::App& parent); ///< cmd_validate.cpp
 Command register_convert(CLI::App& parent);  ///< cmd_convert.cpp
+Command register_compare(CLI::App& parent);  ///< cmd_compare.cpp
 Command register_filters(CLI::App& parent);  ///< cmd_filters.cpp
 Command register_help(CLI::App& parent);     ///< cmd_help.cpp
 Command register_optimize(CLI::App& parent); ///< cmd_optimize.cpp

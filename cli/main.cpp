@@ -17,9 +17,9 @@ namespace {
 
 /// The subcommands, in the order `aamopt --help` lists them.
 constexpr aam::cli::RegisterCommand kCommands[] = {
-    aam::cli::register_info,     aam::cli::register_validate, aam::cli::register_convert,
-    aam::cli::register_optimize, aam::cli::register_run,      aam::cli::register_filters,
-    aam::cli::register_help,
+    aam::cli::register_info,    aam::cli::register_validate, aam::cli::register_convert,
+    aam::cli::register_compare, aam::cli::register_optimize, aam::cli::register_run,
+    aam::cli::register_filters, aam::cli::register_help,
 };
 
 } // namespace
@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
              "  aamopt info scene.aam\n"
              "  aamopt validate --strict assets/*.aam\n"
              "  aamopt convert scene.aam scene.obj\n"
+             "  aamopt compare scene.aam scene_lod1.aam\n"
              "  aamopt optimize scene.aam -o scene-opt.aam\n"
              "  aamopt filters");
 

@@ -184,6 +184,12 @@ Status read_mesh_document(const std::string& path, Format format, const std::str
   // and the document gets no UV layer.
   if (!corner_uv && !vertex_uv) mesh.release_halfedge_texcoords2D();
   *doc = document_from_openmesh(mesh, object_name);
+  // note: OBJ, PLY, OFF and STL carry no 3ds Max smoothing groups (OpenMesh
+  // ignores OBJ's `s`), so every mask is 0, which with SmGEnabled would mean
+  // "every face flat" to normals and "every edge a hard edge" to simplify.
+  // Without SmGEnabled the masks are not significant (AAM.md) and normals
+  // use the crease angle instead.
+  doc->smoothing_groups_enabled = false;
   // OpenMesh's readers accept "nan" and "inf"; AAM does not.
   for (const Object& o : doc->objects) {
     for (size_t i = 0; i < o.positions.size(); ++i) {

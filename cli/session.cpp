@@ -4,6 +4,7 @@
 #include "exit_codes.h"
 #include "formats.h"
 #include "input.h"
+#include "measure_json.h"
 #include "messages.h"
 #include "output.h"
 
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cctype>
+#include <cmath>
 
 namespace aam::cli {
 
@@ -98,13 +100,17 @@ public:
                      const FilterResult& result) override {
     ProgressBar::step_finished(index, count, step, result);
     if (summaries_ && result.status.ok()) {
-      fmt::print("{}: {}\n", step.info().id, result.summary.empty() ? "done" : result.summary);
+      fmt::print("{}{}: {}\n", prefix_, step.info().id, result.summary.empty() ? "done" : result.summary);
       std::fflush(stdout);
     }
   }
 
+  /// Put before each summary line ("lod1: " in a chain).
+  void set_prefix(std::string prefix) { prefix_ = std::move(prefix); }
+
 private:
   bool summaries_;
+  std::string prefix_;
 };
 
 int exit_code_for(const Status& s) {
@@ -120,33 +126,94 @@ int exit_code_for(const Status& s) {
 
 } // namespace
 
+namespace {
+
+/// One file the session writes: OUT, or one level of a chain.
+struct Output {
+  std::string file;
+  Document doc;
+  std::vector<host::StepRun> steps; ///< the level's own steps (chains and --simplify only)
+  std::string bytes;
+  std::optional<measure::SurfaceDistance> measured; ///< --compare
+  // Levels only:
+  double ratio = 0;
+  size_t target = 0;
+};
+
+/// The `error` output of a simplify run, if it reported one as a number.
+std::optional<double> simplify_error(const std::vector<host::StepRun>& steps) {
+  for (const host::StepRun& s : steps) {
+    if (s.filter != kSimplifyFilter) continue;
+    for (const FilterOutput& out : s.result.outputs)
+      if (out.name == "error") {
+        if (const double* d = std::get_if<double>(&out.value)) return *d;
+        if (const int64_t* i = std::get_if<int64_t>(&out.value)) return static_cast<double>(*i);
+      }
+  }
+  return std::nullopt;
+}
+
+Json number(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
+Json compare_json(const measure::SurfaceDistance& d) {
+  Json j;
+  j["diagonal"] = number(d.diagonal);
+  j["distance"] = distance_json(d);
+  j["fraction"] = fraction_json(d);
+  return j;
+}
+
+} // namespace
+
 int run_session(const SessionRequest& request) {
   const std::string& cmd = request.command;
   OutputFlags o = request.flags;
   const std::string& in = request.in;
+  const bool chain = request.lod && request.lod->ratios.size() > 1;
 
   // The command line first: nothing is read or written before it is sound.
   if (o.out.empty()) {
+    if (chain)
+      return usage_error(cmd, "-o OUT is missing: an LOD chain writes OUT_lod0.aam, OUT_lod1.aam, ... "
+                              "(--in-place cannot rewrite IN with several files)");
     if (!o.in_place) return usage_error(cmd, "-o OUT is missing (give -o OUT, or --in-place to rewrite IN)");
     o.out = in;
   }
   if (std::optional<Format> f = format_from_path(o.out); f && *f != Format::Aam)
     return usage_error(cmd, fmt::format("{}: {} writes AAM; convert its output to {} with aamopt convert",
                                         o.out, cmd, format_name(*f)));
-  bool same = o.out == in || same_file(in, o.out);
-  if (same && !o.in_place)
-    return usage_error(cmd,
-                       fmt::format("{}: IN and OUT are the same file; pass --in-place to rewrite it", in));
-  if (!same && o.in_place)
-    return usage_error(
-        cmd,
-        fmt::format("--in-place rewrites IN, but OUT ({}) is another file; drop -o or --in-place", o.out));
+  std::vector<std::string> files;
+  if (chain) {
+    if (o.in_place)
+      return usage_error(cmd, "--in-place cannot be used with an LOD chain: it writes new files (" +
+                                  lod_file(o.out, 0) + ", ...), never IN");
+    for (size_t level = 0; level < request.lod->ratios.size(); ++level) {
+      files.push_back(lod_file(o.out, level));
+      if (files.back() == in || same_file(in, files.back()))
+        return usage_error(cmd,
+                           fmt::format("{}: level {} of the chain would overwrite IN", files.back(), level));
+    }
+  } else {
+    bool same = o.out == in || same_file(in, o.out);
+    if (same && !o.in_place)
+      return usage_error(cmd,
+                         fmt::format("{}: IN and OUT are the same file; pass --in-place to rewrite it", in));
+    if (!same && o.in_place)
+      return usage_error(
+          cmd,
+          fmt::format("--in-place rewrites IN, but OUT ({}) is another file; drop -o or --in-place", o.out));
+    files.push_back(o.out);
+  }
   const bool report_to_stdout = o.report == "-";
   if (!o.report.empty() && !report_to_stdout) {
     if (o.report == in || same_file(in, o.report))
       return usage_error(cmd, fmt::format("--json {}: the report would overwrite IN", o.report));
-    if (o.report == o.out || same_file(o.out, o.report))
-      return usage_error(cmd, fmt::format("--json {}: the report would overwrite OUT", o.report));
+    for (const std::string& f : files)
+      if (o.report == f || same_file(f, o.report))
+        return usage_error(cmd, fmt::format("--json {}: the report would overwrite {}", o.report,
+                                            chain ? f : std::string("OUT")));
   }
 
   // Write options: command-line flags, else the pipeline's "output", else
@@ -161,10 +228,11 @@ int run_session(const SessionRequest& request) {
                            : request.output.line_end.value_or(LineEnd::CrLf);
   w.precision = o.precision_given ? o.precision : request.output.precision.value_or(-1);
 
-  if (Status s = check_output_path(o.out); !s.ok()) {
-    print_status_error(o.out, s);
-    return kExitIoError;
-  }
+  for (const std::string& f : files)
+    if (Status s = check_output_path(f); !s.ok()) {
+      print_status_error(f, s);
+      return kExitIoError;
+    }
   if (!o.report.empty() && !report_to_stdout)
     if (Status s = check_output_path(o.report); !s.ok()) {
       print_status_error(o.report, s);
@@ -177,36 +245,113 @@ int run_session(const SessionRequest& request) {
   Document doc = std::move(*loaded.document);
   Json input = Json{{"file", in}};
   input.update(counts_json(doc));
+  std::optional<Document> original;
+  if (request.compare) original = doc;
 
   const bool summaries = !o.quiet && !report_to_stdout;
+  const std::string not_written = chain ? "nothing was written" : o.out + " was not written";
   host::install_interrupt_handler();
   SessionObserver observer(!o.quiet && host::stderr_is_terminal(), summaries);
-  host::RunResult run = host::run_steps(doc, request.steps, &observer);
-  observer.clear();
-  if (!run.status.ok()) {
-    print_error(in, fmt::format("{}; {} was not written", run.status.message, o.out));
+  auto failed = [&](const host::RunResult& run) {
+    observer.clear();
+    print_error(in, fmt::format("{}; {}", run.status.message, not_written));
     return exit_code_for(run.status);
+  };
+  host::RunResult run = host::run_steps(doc, request.steps, &observer);
+  if (!run.status.ok()) return failed(run);
+
+  std::vector<Output> outputs;
+  const size_t base_triangles = doc.triangle_count();
+  if (!request.lod) {
+    outputs.push_back(Output{files[0], std::move(doc), {}, {}, {}, 0, 0});
+  } else {
+    // Each level from the previous one's simplified document, before the
+    // finishing steps (normals and split are recomputed per level).
+    for (size_t level = 0; level < request.lod->ratios.size(); ++level) {
+      Output out;
+      out.file = files[level];
+      out.ratio = request.lod->ratios[level];
+      out.target = lod_target(out.ratio, base_triangles);
+      host::Step simplify;
+      if (std::string problem = lod_step(request.lod->simplify, out.target, doc.triangle_count(), &simplify);
+          !problem.empty())
+        return usage_error(cmd, "--simplify: " + problem);
+      observer.set_prefix(chain ? fmt::format("lod{}: ", level) : std::string());
+      host::RunResult simplified = host::run_steps(doc, {simplify}, &observer);
+      out.steps = std::move(simplified.steps);
+      if (!simplified.status.ok()) return failed(simplified);
+      out.doc = doc;
+      host::RunResult finished = host::run_steps(out.doc, request.lod->finish, &observer);
+      out.steps.insert(out.steps.end(), finished.steps.begin(), finished.steps.end());
+      if (!finished.status.ok()) return failed(finished);
+      outputs.push_back(std::move(out));
+    }
   }
+  observer.clear();
   if (host::interrupt_requested()) {
-    print_error(in, fmt::format("cancelled; {} was not written", o.out));
+    print_error(in, "cancelled; " + not_written);
     return kExitCancelled;
   }
 
-  // run_steps checked the document after every step; write it.
-  std::string bytes = write_string(doc, w);
-  if (Status s = write_bytes_atomic(o.out, bytes); !s.ok()) {
-    print_status_error(o.out, s);
-    return kExitIoError;
+  // run_steps checked every document after every step. Measure (before
+  // writing, so that a failure writes nothing), then write them all.
+  if (original) {
+    const measure::TriangleSoup from = measure::soup_from_document(*original);
+    for (Output& out : outputs) {
+      measure::DistanceResult m = measure::surface_distance(from, measure::soup_from_document(out.doc));
+      if (!m.status.ok()) {
+        print_error(out.file, fmt::format("--compare: {}; {}", m.status.message, not_written));
+        return kExitInvalidInput;
+      }
+      out.measured = m.distance;
+    }
   }
+  for (Output& out : outputs)
+    out.bytes = write_string(out.doc, w);
+  for (const Output& out : outputs)
+    if (Status s = write_bytes_atomic(out.file, out.bytes); !s.ok()) {
+      print_status_error(out.file, s);
+      return kExitIoError;
+    }
   const std::string encoding =
       w.encoding == Encoding::Binary ? "binary" : fmt::format("text, {}", line_end_name(w.line_end));
-  if (summaries)
-    fmt::print("{} -> {} (AAM {}): {}, {}, {}\n", in, o.out, encoding,
-               plural(doc.objects.size(), "object", "objects"),
-               plural(doc.vertex_count(), "vertex", "vertices"),
-               plural(doc.triangle_count(), "triangle", "triangles"));
+  if (summaries) {
+    for (size_t i = 0; i < outputs.size(); ++i) {
+      const Output& out = outputs[i];
+      fmt::print("{} -> {} (AAM {}): {}, {}, {}\n", in, out.file, encoding,
+                 plural(out.doc.objects.size(), "object", "objects"),
+                 plural(out.doc.vertex_count(), "vertex", "vertices"),
+                 plural(out.doc.triangle_count(), "triangle", "triangles"));
+      if (request.lod) {
+        std::optional<double> error = simplify_error(out.steps);
+        fmt::print("lod{}: {} of {} triangles ({:.4g} %, target {}), simplify error {}\n", i,
+                   out.doc.triangle_count(), base_triangles,
+                   base_triangles ? 100.0 * double(out.doc.triangle_count()) / double(base_triangles) : 0.0,
+                   out.target, error ? fmt::format("{:.4g}", *error) : std::string("not reported"));
+      }
+      if (out.measured) {
+        const measure::SurfaceDistance& d = *out.measured;
+        const measure::Distances f = d.fraction(d.symmetric);
+        fmt::print("compare {} {}: Hausdorff {:.4g} ({:.3g} of the diagonal), mean {:.4g} ({:.3g}), "
+                   "RMS {:.4g} ({:.3g})\n",
+                   in, out.file, d.symmetric.hausdorff, f.hausdorff, d.symmetric.mean, f.mean,
+                   d.symmetric.rms, f.rms);
+      }
+    }
+  }
 
   if (!o.report.empty()) {
+    auto output_json = [&](const Output& out) {
+      Json j{{"file", out.file},
+             {"encoding", encoding_name(w.encoding)},
+             {"line_end", w.encoding == Encoding::Binary ? Json(nullptr) : Json(line_end_name(w.line_end))},
+             {"precision",
+              w.precision < 0 || w.encoding == Encoding::Binary ? Json(nullptr) : Json(w.precision)},
+             {"bytes", out.bytes.size()}};
+      j.update(counts_json(out.doc));
+      j["compare"] = out.measured ? compare_json(*out.measured) : Json(nullptr);
+      return j;
+    };
     Json report;
     report["schema"] = "aamopt-report/1";
     report["command"] = cmd;
@@ -216,14 +361,29 @@ int run_session(const SessionRequest& request) {
     for (const host::StepRun& s : run.steps)
       steps.push_back(host::step_run_json(s));
     report["steps"] = std::move(steps);
-    Json output{
-        {"file", o.out},
-        {"encoding", encoding_name(w.encoding)},
-        {"line_end", w.encoding == Encoding::Binary ? Json(nullptr) : Json(line_end_name(w.line_end))},
-        {"precision", w.precision < 0 || w.encoding == Encoding::Binary ? Json(nullptr) : Json(w.precision)},
-        {"bytes", bytes.size()}};
-    output.update(counts_json(doc));
-    report["output"] = std::move(output);
+    if (request.lod) {
+      Json levels = Json::array();
+      for (size_t i = 0; i < outputs.size(); ++i) {
+        const Output& out = outputs[i];
+        Json level;
+        level["level"] = i;
+        level["ratio"] = out.ratio;
+        level["target_triangles"] = out.target;
+        level["triangle_count"] = out.doc.triangle_count();
+        std::optional<double> error = simplify_error(out.steps);
+        level["error"] = error ? number(*error) : Json(nullptr);
+        Json level_steps = Json::array();
+        for (const host::StepRun& s : out.steps)
+          level_steps.push_back(host::step_run_json(s));
+        level["steps"] = std::move(level_steps);
+        level["output"] = output_json(out);
+        levels.push_back(std::move(level));
+      }
+      report["levels"] = std::move(levels);
+    } else {
+      report["levels"] = nullptr;
+    }
+    report["output"] = outputs.size() == 1 ? output_json(outputs[0]) : Json(nullptr);
     std::string text = report.dump(2) + "\n";
     if (report_to_stdout) {
       fmt::print("{}", text);

@@ -4,10 +4,13 @@
 // report. The commands only decide which steps run.
 #pragma once
 
+#include "lod_chain.h"
+
 #include "host/pipeline.h"
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,9 +49,16 @@ struct SessionRequest {
   std::string command; ///< "optimize" or "run", for messages and the report
   std::string in;
   OutputFlags flags;
+  /// Every step without `lod`; with it, the steps before the chain.
   std::vector<host::Step> steps;
   host::OutputSettings output; ///< a pipeline's "output" (command-line flags win)
   std::string pipeline;        ///< the pipeline file, "" for optimize
+  /// `optimize --simplify R,...`: one ratio writes OUT, several a chain of
+  /// files named by lod_file(OUT, level).
+  std::optional<LodRequest> lod;
+  /// `--compare`: measure each written file against IN (aam_measure) and
+  /// report the distances.
+  bool compare = false;
 };
 
 /// Runs the session; returns an ExitCode (exit_codes.h).

@@ -16,6 +16,8 @@ add_library(aam_filters STATIC
   normals.cpp
   split.cpp
   reorder.cpp
+  simplify.cpp
+  simplify/simplify_core.cpp
 )
 target_include_directories(aam_filters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aam_filters PUBLIC aamio PRIVATE meshoptimizer::meshoptimizer aam_warnings)

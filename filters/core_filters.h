@@ -12,5 +12,6 @@ const Filter& compact_filter();
 const Filter& normals_filter();
 const Filter& split_filter();
 const Filter& reorder_filter();
+const Filter& simplify_filter();
 
 } // namespace aam::filters

@@ -8,4 +8,4 @@ using namespace aam::filters;
 // note: the order here is irrelevant (the host's registry sorts by id); it
 // follows core_filters.h so that a missing registration is easy to spot.
 AAM_DECLARE_PLUGIN("core", &cleanup_filter(), &weld_filter(), &compact_filter(), &normals_filter(),
-                   &split_filter(), &reorder_filter());
+                   &split_filter(), &reorder_filter(), &simplify_filter());

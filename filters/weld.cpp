@@ -306,30 +306,6 @@ std::vector<uint32_t> tolerance_representatives(const Object& o, double d, const
 
 // ---- one object -------------------------------------------------------------
 
-double diagonal(const Document& doc) {
-  float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  bool any = false;
-  auto add = [&](const std::vector<Vec3>& list) {
-    for (const Vec3& p : list) {
-      const float c[3] = {p.x, p.y, p.z};
-      for (int a = 0; a < 3; ++a) {
-        if (!any || c[a] < lo[a]) lo[a] = c[a];
-        if (!any || c[a] > hi[a]) hi[a] = c[a];
-      }
-      any = true;
-    }
-  };
-  for (const Object& o : doc.objects) {
-    add(o.positions);
-    for (const std::vector<Vec3>& f : o.frame_positions)
-      add(f);
-  }
-  const double dx = double(hi[0]) - double(lo[0]);
-  const double dy = double(hi[1]) - double(lo[1]);
-  const double dz = double(hi[2]) - double(lo[2]);
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
-}
-
 /// Whether the triangle (by representative indices) is collinear in every frame.
 bool zero_area(const Object& o, uint32_t a, uint32_t b, uint32_t c) {
   if (!exactly_collinear(o.positions[a], o.positions[b], o.positions[c])) return false;
@@ -425,7 +401,7 @@ Status weld(Document& doc, const WeldOptions& options, WeldReport* report, Progr
   if (!problem.empty()) return Status::invalid("weld: " + problem);
 
   WeldReport r;
-  const double d = options.tolerance > 0.0 ? diagonal(doc) * (options.tolerance / 100.0) : 0.0;
+  const double d = options.tolerance > 0.0 ? document_diagonal(doc) * (options.tolerance / 100.0) : 0.0;
   r.tolerance_distance = d;
   const size_t total = doc.triangle_count();
   size_t done = 0;

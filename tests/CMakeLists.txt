@@ -32,7 +32,7 @@ add_dependencies(test_cli aamopt)
 
 # Filters: the algorithms are called directly (aam_filters); the host and
 # the plugin loading are tested through aam_filter_host.
-foreach(t weld compact cleanup normals split reorder filter_invariants)
+foreach(t weld compact cleanup normals split reorder filter_invariants simplify)
   aam_test(test_${t} SOURCES filters/test_${t}.cpp LIBS aam_filters)
 endforeach()
 aam_test(test_filter_host SOURCES filters/test_filter_host.cpp LIBS aam_filter_host aam_filters)
@@ -49,3 +49,6 @@ add_test(NAME example_plugin COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINA
   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/example_plugin_test.cmake)
 set_tests_properties(example_plugin PROPERTIES LABELS example_plugin TIMEOUT 300)
+
+# Surface distances and UV stretch (measure/, CGAL inside).
+aam_test(test_measure SOURCES test_measure.cpp LIBS aam_measure)

@@ -297,14 +297,15 @@ TEST(Cli, HelpListsCommandsAndExitCodes) {
   Outcome r = run({"--help"});
   ASSERT_EQ(r.code, 0) << describe(r);
   for (const char* text :
-       {"info", "validate", "convert", "optimize", "run", "filters", "help", "0  success", "1  invalid input",
-        "2  usage error", "3  I/O failure", "130  cancelled", "Examples:"})
+       {"info", "validate", "convert", "compare", "optimize", "run", "filters", "help", "0  success",
+        "1  invalid input", "2  usage error", "3  I/O failure", "130  cancelled", "Examples:"})
     EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
 TEST(Cli, EachCommandHasHelpWithAnExample) {
-  for (const char* command : {"info", "validate", "convert", "optimize", "run", "filters", "help"}) {
+  for (const char* command :
+       {"info", "validate", "convert", "compare", "optimize", "run", "filters", "help"}) {
     Outcome r = run({command, "--help"});
     EXPECT_EQ(r.code, 0) << command << "\n" << describe(r);
     EXPECT_NE(r.out.find("Example"), std::string::npos) << command << "\n" << r.out;
@@ -1164,7 +1165,8 @@ TEST(Cli, RealFilesConvertToObjWithEveryTriangle) {
 const std::string kTestPlugins = AAM_TEST_PLUGIN_DIR;
 const std::vector<std::string> kCoreOnly = {"AAMOPT_PLUGIN_PATH="};
 const std::vector<std::string> kWithTestPlugins = {"AAMOPT_PLUGIN_PATH=" + kTestPlugins + "/good"};
-const std::vector<std::string> kCoreIds = {"cleanup", "compact", "normals", "reorder", "split", "weld"};
+const std::vector<std::string> kCoreIds = {"cleanup",  "compact", "normals", "reorder",
+                                           "simplify", "split",   "weld"};
 
 json filters_json(const std::vector<std::string>& env) {
   Outcome r = run({"filters", "--json"}, env);
@@ -1250,6 +1252,21 @@ TEST(CliFilters, JsonListsTheCoreFiltersWithTheirParameters) {
   EXPECT_EQ((*tolerance)["type"], "percentage");
   EXPECT_EQ((*tolerance)["default"], 0.0);
   EXPECT_EQ((*tolerance)["min"], 0.0);
+  // The simplify targets: a ratio, an absolute count, a maximum
+  // error as a fraction of the diagonal, whichever comes first; attribute
+  // weights; scene or object scope.
+  const json* simplify = find_filter(j, "simplify");
+  ASSERT_NE(simplify, nullptr);
+  std::map<std::string, std::string> simplify_types;
+  for (const json& p : (*simplify)["params"])
+    simplify_types[p["name"]] = p["type"];
+  const std::map<std::string, std::string> expected_types = {
+      {"ratio", "float"},         {"target_triangles", "int"},
+      {"max_error", "float"},     {"lock_borders", "bool"},
+      {"uv_weight", "float"},     {"lightmap_weight", "float"},
+      {"keep_smoothing", "bool"}, {"scope", "enum"}};
+  EXPECT_EQ(simplify_types, expected_types);
+  EXPECT_EQ((*simplify)["category"], "remeshing");
   // The documented key order.
   std::string text = raw.out;
   size_t last = 0;
@@ -1261,7 +1278,7 @@ TEST(CliFilters, JsonListsTheCoreFiltersWithTheirParameters) {
   }
   ASSERT_EQ(j["plugins"].size(), 1u);
   EXPECT_EQ(j["plugins"][0]["name"], "core");
-  EXPECT_EQ(j["plugins"][0]["filter_count"], 6);
+  EXPECT_EQ(j["plugins"][0]["filter_count"], 7);
   EXPECT_EQ(j["load_messages"], json::array());
   EXPECT_EQ(fs::weakly_canonical(j["directories"][0].get<std::string>()),
             fs::weakly_canonical(aam::testing::binary_dir()));
@@ -1273,7 +1290,7 @@ TEST(CliFilters, HumanListingShowsEveryFilterAndParameter) {
   json j = filters_json(kCoreOnly);
   std::vector<std::string> lines = r.out_lines();
   ASSERT_FALSE(lines.empty());
-  EXPECT_EQ(lines[0].rfind("6 filters from 1 plugin", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[0].rfind("7 filters from 1 plugin", 0), 0u) << lines[0];
   for (const json& f : j["filters"]) {
     const std::string id = f["id"];
     EXPECT_EQ(count_lines_matching(lines, "^" + id + ": .* \\[" + f["category"].get<std::string>() +
@@ -1331,7 +1348,7 @@ TEST(CliFilters, HelpDescribesOneFilter) {
   r = run({"help", "wled"}, kCoreOnly);
   EXPECT_EQ(r.code, 2) << describe(r);
   ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
-  EXPECT_NE(r.err.find("no filter 'wled' (loaded: cleanup, compact, normals, reorder, split, weld"),
+  EXPECT_NE(r.err.find("no filter 'wled' (loaded: cleanup, compact, normals, reorder, simplify, split, weld"),
             std::string::npos)
       << r.err;
   EXPECT_TRUE(r.out.empty());
@@ -1845,6 +1862,404 @@ TEST(CliOptimize, RealFilesWithEveryStepKeepTheirSurfaces) {
   AAM_REQUIRE_REAL_FILES();
   optimize_real_files_keeps_surfaces({"--cleanup", "--weld", "--normals", "--split", "--reorder"});
   optimize_real_files_keeps_surfaces({"--weld", "--compact", "--reorder", "--binary"});
+}
+
+// ---- compare ----------------------------------------------------------------------
+//
+// Expected distances are worked out from the geometry (as in
+// tests/test_measure.cpp): the library's own tests pin the algorithms, these
+// the command: reading, the numbers it prints, the JSON shape, exit codes.
+
+/// kQuad moved by `dz` along its normal (every vertex's z).
+std::string quad_at_height(const std::string& z) {
+  std::string s = kQuad;
+  for (const char* v : {"\t\t0.0 0.0 ", "\t\t1.0 0.0 ", "\t\t1.0 1.0 ", "\t\t0.0 1.0 "}) {
+    size_t at = s.find(std::string(v) + "0.0\n");
+    EXPECT_NE(at, std::string::npos) << v;
+    s.replace(at, std::strlen(v) + 3, std::string(v) + z);
+  }
+  return s;
+}
+
+json compare_json(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {"compare"};
+  all.insert(all.end(), args.begin(), args.end());
+  all.push_back("--json");
+  Outcome r = run(all);
+  EXPECT_EQ(r.code, 0) << describe(r);
+  json j = json::parse(r.out, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << "not JSON: " << r.out;
+  return j;
+}
+
+// Bounded-error Hausdorff: within 1e-5 of A's diagonal (sqrt(2) here).
+constexpr double kHausdorffSlack = 2e-5;
+
+TEST(CliCompare, ParallelQuadsAreAQuarterApart) {
+  // The unit square against itself moved by 0.25 along its normal: every
+  // distance is 0.25 both ways; A's box diagonal is sqrt(2). Both have 2
+  // triangles and UV layer 0 = the square's own (x, y): stretch 1.
+  TempDir dir;
+  std::string a = dir / "a.aam", b = dir / "b.aam";
+  write_file(a, kQuad);
+  write_file(b, quad_at_height("0.25"));
+  json j = compare_json({a, b});
+  EXPECT_EQ(j["schema"], "aamopt-compare/1");
+  EXPECT_EQ(j["a"]["file"], a);
+  EXPECT_EQ(j["a"]["format"], "aam");
+  EXPECT_EQ(j["a"]["triangle_count"], 2);
+  EXPECT_EQ(j["b"]["triangle_count"], 2);
+  EXPECT_EQ(j["a"]["degenerate_triangle_count"], 0);
+  EXPECT_NEAR(j["a"]["area"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(j["diagonal"].get<double>(), std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(j["a"]["bounding_box"]["max"], json::array({1, 1, 0}));
+  EXPECT_EQ(j["b"]["bounding_box"]["min"], json::array({0, 0, 0.25}));
+  for (const char* dir_key : {"symmetric", "a_to_b", "b_to_a"}) {
+    SCOPED_TRACE(dir_key);
+    const json& d = j["distance"][dir_key];
+    EXPECT_NEAR(d["hausdorff"].get<double>(), 0.25, kHausdorffSlack);
+    EXPECT_NEAR(d["mean"].get<double>(), 0.25, 1e-9);
+    EXPECT_NEAR(d["rms"].get<double>(), 0.25, 1e-9);
+    const json& f = j["fraction"][dir_key];
+    EXPECT_NEAR(f["hausdorff"].get<double>(), 0.25 / std::sqrt(2.0), kHausdorffSlack);
+    EXPECT_NEAR(f["mean"].get<double>(), 0.25 / std::sqrt(2.0), 1e-9);
+  }
+  EXPECT_TRUE(j["distance"]["a_to_b"]["sample_count"].get<int>() >= 2);
+  const json& uv = j["uv_stretch"];
+  ASSERT_EQ(uv.size(), 2u);
+  EXPECT_EQ(uv[0]["layer"], 0);
+  EXPECT_NEAR(uv[0]["a"]["l2"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(uv[0]["b"]["l2_normalized"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(uv[0]["change"]["l2_normalized"].get<double>(), 0.0, 1e-12);
+  EXPECT_EQ(uv[1]["a"], nullptr);
+  EXPECT_EQ(uv[1]["b"], nullptr);
+  EXPECT_EQ(uv[1]["change"], nullptr);
+}
+
+TEST(CliCompare, JsonHasTheDocumentedShape) {
+  TempDir dir;
+  std::string a = dir / "a.aam";
+  write_file(a, kQuad);
+  json j = compare_json({a, a});
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it)
+    keys.push_back(it.key());
+  std::vector<std::string> documented = {"schema",   "a",        "b",
+                                         "diagonal", "samples",  "hausdorff_error_bound",
+                                         "distance", "fraction", "uv_stretch"};
+  std::sort(documented.begin(), documented.end());
+  EXPECT_EQ(keys, documented); // nlohmann::json sorts keys
+  for (const char* side : {"a", "b"})
+    for (const char* k : {"file", "format", "object_count", "vertex_count", "triangle_count",
+                          "degenerate_triangle_count", "area", "bounding_box", "diagonal"})
+      EXPECT_TRUE(j[side].contains(k)) << side << "." << k;
+  for (const char* k :
+       {"hausdorff", "mean", "rms", "sample_count", "mean_error_bound", "rms_error_bound", "sampled_max"})
+    EXPECT_TRUE(j["distance"]["a_to_b"].contains(k)) << k;
+  for (const char* k : {"triangle_count", "degenerate_uv_count", "surface_area", "uv_area", "l2",
+                        "l2_normalized", "l2_group_normalized", "linf"})
+    EXPECT_TRUE(j["uv_stretch"][0]["a"].contains(k)) << k;
+  EXPECT_EQ(j["samples"], 200000);
+  // The same file against itself: exactly 0 (equal triangles are matched).
+  EXPECT_EQ(j["distance"]["symmetric"]["hausdorff"], 0.0);
+  EXPECT_EQ(j["distance"]["symmetric"]["mean"], 0.0);
+}
+
+TEST(CliCompare, ReadsEveryFormatConvertReads) {
+  // The quad written as OBJ, PLY, OFF and STL has the same triangles: 0.
+  TempDir dir;
+  std::string a = dir / "a.aam";
+  write_file(a, kQuad);
+  for (const char* ext : {"obj", "ply", "off", "stl"}) {
+    std::string b = dir / (std::string("b.") + ext);
+    ASSERT_EQ(run({"convert", a, b, "-q"}).code, 0) << ext;
+    json j = compare_json({b, a});
+    EXPECT_EQ(j["a"]["format"], ext);
+    EXPECT_EQ(j["a"]["triangle_count"], 2) << ext;
+    EXPECT_NEAR(j["distance"]["symmetric"]["hausdorff"].get<double>(), 0, kHausdorffSlack) << ext;
+    EXPECT_NEAR(j["distance"]["symmetric"]["mean"].get<double>(), 0, 1e-12) << ext;
+  }
+}
+
+TEST(CliCompare, HumanOutputAndDeterminism) {
+  // A: the quad; B: its lower-right triangle only. B lies in A: B -> A is 0.
+  // A -> B: the upper-left triangle's points are (y - x) / sqrt(2) from the
+  // diagonal: Hausdorff 1 / sqrt(2) = 0.707107 at (0, 1).
+  TempDir dir;
+  std::string a = dir / "a.aam", b = dir / "b.aam";
+  write_file(a, kQuad);
+  write_file(b, quad_with("\tI_List: 2 1\n\t\tNEWGROUP: 0\n\t\tI: 0 1 2 1\n\t\tTI: 0 1 2\n\t\tI: 0 2 3 1\n"
+                          "\t\tTI: 0 2 3\n",
+                          "\tI_List: 1 1\n\t\tNEWGROUP: 0\n\t\tI: 0 1 2 1\n\t\tTI: 0 1 2\n"));
+  Outcome r = run({"compare", a, b});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_EQ(count_lines_matching(r.out_lines(), "^A: " + a + " \\(AAM\\): 1 object, 4 vertices, 2 triangles"),
+            1u)
+      << r.out;
+  EXPECT_EQ(count_lines_matching(r.out_lines(), "^B: " + b + " \\(AAM\\): 1 object, 4 vertices, 1 triangle,"),
+            1u)
+      << r.out;
+  // symmetric, of A's diagonal (0.707107 / sqrt(2) = 0.5), A -> B, B -> A
+  EXPECT_EQ(count_lines_matching(r.out_lines(),
+                                 "^hausdorff +0\\.7071[0-9]* +0\\.5(0000[0-9]*)? +0\\.7071[0-9]* +0$"),
+            1u)
+      << r.out;
+  EXPECT_EQ(count_lines_matching(r.out_lines(), "^  layer 0 +A 1 / 1, B 1 / 1; change \\+0 / \\+0$"), 1u)
+      << r.out;
+  EXPECT_EQ(count_lines_matching(r.out_lines(), "^  layer 1 +none$"), 1u) << r.out;
+  Outcome again = run({"compare", a, b});
+  EXPECT_EQ(again.out, r.out) << "equal inputs, equal output";
+  // --samples changes the quadrature, not the Hausdorff value.
+  json coarse = compare_json({a, b, "--samples", "1"});
+  EXPECT_EQ(coarse["samples"], 1);
+  EXPECT_EQ(coarse["distance"]["a_to_b"]["sample_count"], 2); // one point per triangle at least
+  EXPECT_NEAR(coarse["distance"]["a_to_b"]["hausdorff"].get<double>(), 1 / std::sqrt(2.0), kHausdorffSlack);
+}
+
+TEST(CliCompare, ExitCodes) {
+  TempDir dir;
+  std::string a = dir / "a.aam", bad = dir / "bad.aam", flat = dir / "flat.aam";
+  write_file(a, kQuad);
+  write_file(bad, quad_with("\t\tI: 0 1 2 1\n", "\t\tI: 0 1 9 1\n")); // index beyond V_List
+  // All four vertices on the x axis: both triangles without area.
+  write_file(flat, quad_with("\t\t1.0 1.0 0.0\n\t\t0.0 1.0 0.0\n", "\t\t2.0 0.0 0.0\n\t\t3.0 0.0 0.0\n"));
+  struct Case {
+    std::vector<std::string> args;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {{"compare", a}, 2},                              // B missing
+      {{"compare", a, a, "--samples", "0"}, 2},         // below 1
+      {{"compare", a, a, "--samples", "x"}, 2},         // not a number
+      {{"compare", a, a, "--hausdorff-error", "0"}, 2}, // must be > 0
+      {{"compare", a, a, "--bogus"}, 2},                // unknown option
+      {{"compare", a, dir / "missing.aam"}, 3},         // cannot be read
+      {{"compare", dir / "missing.obj", a}, 3},         // cannot be read, OBJ
+      {{"compare", a, dir.path().string()}, 3},         // a directory
+      {{"compare", a, bad}, 1},                         // invalid
+      {{"compare", flat, a}, 1},                        // A has no area: no distance
+      {{"compare", a, flat}, 1},                        // B has no area
+      {{"compare", flat, flat}, 0},                     // nothing against nothing: 0
+  };
+  for (const Case& c : cases) {
+    Outcome r = run(c.args);
+    std::string cmd;
+    for (const auto& x : c.args)
+      cmd += " " + x;
+    EXPECT_EQ(r.code, c.code) << cmd << "\n" << describe(r);
+    if (c.code != 0) {
+      EXPECT_EQ(r.err_lines().size(), 1u) << cmd << "\n" << describe(r);
+      EXPECT_TRUE(r.out.empty()) << cmd << "\n" << describe(r);
+    }
+  }
+  Outcome r = run({"compare", flat, a});
+  EXPECT_EQ(r.err_lines()[0].rfind(flat + ": error: no triangle with an area", 0), 0u) << r.err;
+}
+
+// ---- optimize --simplify: LOD chains ------------------------------------------------
+
+/// An n x n grid over [0,1]^2, z = 0.2 exp(-8 ((x - 0.5)^2 + (y - 0.5)^2)):
+/// a smooth bump, one group, one smoothing group, no material and no UVs,
+/// so nothing but the open border constrains simplification.
+std::string bump_aam(int n) {
+  aam::Document doc;
+  aam::Object o;
+  o.name = "Bump";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double x = double(i) / n, y = double(j) / n;
+      o.positions.push_back(
+          {float(x), float(y), float(0.2 * std::exp(-8 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5))))});
+    }
+  aam::Group g;
+  auto v = [&](int i, int j) { return uint32_t(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      g.triangles.push_back({{v(i, j), v(i + 1, j), v(i + 1, j + 1)}, 1});
+      g.triangles.push_back({{v(i, j), v(i + 1, j + 1), v(i, j + 1)}, 1});
+    }
+  o.groups.push_back(g);
+  doc.objects.push_back(o);
+  EXPECT_EQ(aam::check_document(doc), "");
+  return aam::write_string(doc);
+}
+
+size_t triangle_count_of(const std::string& path) {
+  aam::ReadResult r = aam::read_file(path);
+  EXPECT_TRUE(r.ok()) << path;
+  return r.ok() ? r.document->triangle_count() : 0;
+}
+
+TEST(CliLod, AChainWritesOneFilePerLevelWithDecreasingTriangles) {
+  TempDir dir;
+  std::string in = dir / "bump.aam", out = dir / "bump-opt.aam", report = dir / "r.json";
+  write_file(in, bump_aam(20)); // 800 triangles
+  Outcome r = run({"optimize", in, "-o", out, "--simplify", "0.5,0.25,0.1", "--normals", "--reorder",
+                   "--compare", "--json", report},
+                  kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_FALSE(fs::exists(out)) << "a chain writes the levels only";
+  const std::vector<std::string> files = {dir / "bump-opt_lod0.aam", dir / "bump-opt_lod1.aam",
+                                          dir / "bump-opt_lod2.aam"};
+  // Targets: round(ratio * 800) = 400, 200, 80.
+  const size_t targets[] = {400, 200, 80};
+  size_t previous = 800;
+  for (size_t i = 0; i < files.size(); ++i) {
+    SCOPED_TRACE(files[i]);
+    ASSERT_TRUE(fs::exists(files[i]));
+    Outcome v = run({"validate", "--strict", files[i]});
+    EXPECT_EQ(v.code, 0) << describe(v);
+    const size_t n = triangle_count_of(files[i]);
+    EXPECT_LT(n, previous);
+    EXPECT_LE(n, targets[i]);
+    // One collapse removes at most two triangles: a level stops within two of its target.
+    EXPECT_GE(n + 2, targets[i]);
+    previous = n;
+    EXPECT_EQ(count_lines_matching(r.out_lines(), "^lod" + std::to_string(i) + ": " + std::to_string(n) +
+                                                      " of 800 triangles"),
+              1u)
+        << r.out;
+    EXPECT_EQ(count_lines_matching(r.out_lines(), "^lod" + std::to_string(i) + ": simplify: "), 1u) << r.out;
+    EXPECT_EQ(count_lines_matching(r.out_lines(), "^lod" + std::to_string(i) + ": normals: "), 1u) << r.out;
+    EXPECT_EQ(count_lines_matching(r.out_lines(), "^compare " + in + " " + files[i] + ": Hausdorff "), 1u)
+        << r.out;
+  }
+  EXPECT_EQ(entries_in(dir.path()), 5u) << "IN, three levels, the report";
+
+  json j = read_json(report);
+  EXPECT_EQ(step_ids(j), (std::vector<std::string>{})) << "no step before the chain was asked for";
+  EXPECT_EQ(j["output"], nullptr) << "several files: see levels";
+  ASSERT_EQ(j["levels"].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const json& l = j["levels"][i];
+    EXPECT_EQ(l["level"], i);
+    EXPECT_EQ(l["target_triangles"], targets[i]);
+    EXPECT_EQ(l["output"]["file"], files[i]);
+    EXPECT_EQ(l["triangle_count"], triangle_count_of(files[i]));
+    EXPECT_EQ(l["output"]["triangle_count"], triangle_count_of(files[i]));
+    EXPECT_EQ(step_ids(l), (std::vector<std::string>{"simplify", "normals", "reorder"}));
+    EXPECT_TRUE(l["error"].is_number()) << l["error"];
+    const json& c = l["output"]["compare"];
+    ASSERT_TRUE(c.is_object());
+    const double h = c["fraction"]["symmetric"]["hausdorff"].get<double>();
+    // A sanity bound, not a theorem: the bump is 0.2 high over a 1 x 1
+    // square, and even its flattest simplification (two triangles on the
+    // border) stays within that height; farther means the shape is lost.
+    EXPECT_GE(h, 0.0);
+    EXPECT_LT(h * c["diagonal"].get<double>(), 0.2);
+  }
+}
+
+TEST(CliLod, FileNamesAndASingleRatio) {
+  TempDir dir;
+  std::string in = dir / "bump.aam";
+  write_file(in, bump_aam(10)); // 200 triangles
+  // No extension: _lodN.aam appended.
+  Outcome r = run({"optimize", in, "-o", dir / "plain", "--simplify", "0.5,0.2", "-q"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "plain_lod0.aam"));
+  EXPECT_TRUE(fs::exists(dir / "plain_lod1.aam"));
+  EXPECT_FALSE(fs::exists(dir / "plain"));
+  // Another extension keeps its spelling.
+  r = run({"optimize", in, "-o", dir / "scene.AAM", "--simplify", "50%,20%", "-q"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_TRUE(fs::exists(dir / "scene_lod0.AAM"));
+  EXPECT_TRUE(fs::exists(dir / "scene_lod1.AAM"));
+  // One ratio: OUT itself, with the default recipe around simplify.
+  std::string one = dir / "one.aam", report = dir / "one.json";
+  r = run({"optimize", in, "-o", one, "--simplify", "0.1", "--json", report}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_TRUE(fs::exists(one));
+  EXPECT_FALSE(fs::exists(dir / "one_lod0.aam"));
+  EXPECT_LE(triangle_count_of(one), 20u); // round(0.1 * 200)
+  json j = read_json(report);
+  EXPECT_EQ(step_ids(j), (std::vector<std::string>{"cleanup", "weld"}));
+  ASSERT_EQ(j["levels"].size(), 1u);
+  EXPECT_EQ(step_ids(j["levels"][0]), (std::vector<std::string>{"simplify", "reorder"}));
+  EXPECT_EQ(j["output"]["file"], one);
+  EXPECT_EQ(j["output"]["compare"], nullptr);
+  EXPECT_EQ(j["levels"][0]["output"], j["output"]);
+}
+
+TEST(CliLod, UsageErrorsWriteNothing) {
+  TempDir dir;
+  std::string in = dir / "x_lod0.aam", out = dir / "o.aam";
+  write_file(in, bump_aam(4));
+  const std::vector<std::vector<std::string>> cases = {
+      {"optimize", in, "-o", out, "--simplify", "0.5,0.7"}, // increasing
+      {"optimize", in, "-o", out, "--simplify", "0.5,0.5"}, // equal
+      {"optimize", in, "-o", out, "--simplify", "0"},
+      {"optimize", in, "-o", out, "--simplify", "1.5"},
+      {"optimize", in, "-o", out, "--simplify", "abc"},
+      {"optimize", in, "-o", out, "--simplify", "0.5,"},
+      {"optimize", in, "--in-place", "--simplify", "0.5,0.25"},        // a chain never rewrites IN
+      {"optimize", in, "-o", dir / "x.aam", "--simplify", "0.5,0.25"}, // level 0 would be IN
+      {"optimize", in, "-o", out, "--simplify", "0.5", "--simplify-params", "ratio=0.3"},
+      {"optimize", in, "-o", out, "--simplify", "0.5", "--simplify-params", "nosuch=1"},
+      {"optimize", in, "-o", out, "--simplify-params", "lock_borders=true"}, // without --simplify
+      {"optimize", in, "-o", out, "--simplify", "0.5,0.25", "--json", dir / "o_lod1.aam"},
+  };
+  for (const auto& args : cases) {
+    Outcome r = run(args, kCoreOnly);
+    std::string cmd;
+    for (const auto& a : args)
+      cmd += " " + a;
+    EXPECT_EQ(r.code, 2) << cmd << "\n" << describe(r);
+    EXPECT_EQ(r.err_lines().size(), 1u) << cmd << "\n" << describe(r);
+  }
+  EXPECT_EQ(entries_in(dir.path()), 1u) << "only the input";
+}
+
+TEST(CliLod, AFailingLevelWritesNoLevel) {
+  TempDir dir;
+  std::string in = dir / "bump.aam", out = dir / "o.aam";
+  write_file(in, bump_aam(6));
+  Outcome r =
+      run({"optimize", in, "-o", out, "--simplify", "0.5,0.25", "--filter", "test_fail"}, kWithTestPlugins);
+  EXPECT_EQ(r.code, 1) << describe(r);
+  ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+  EXPECT_NE(r.err.find("test_fail: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing was written"), std::string::npos) << r.err;
+  EXPECT_EQ(entries_in(dir.path()), 1u);
+}
+
+// ---- optimize --simplify 0.1 on the real files --------------------------------------
+
+// The largest symmetric Hausdorff distance, as a fraction of the input's
+// diagonal, accepted for a 10 % target on the real files (see the test).
+constexpr double kRealFileErrorBound = 0.05;
+
+TEST(CliLod, RealFilesSimplifyValidateAndCompare) {
+  AAM_REQUIRE_REAL_FILES();
+  TempDir dir;
+  for (const std::string& f : aam::testing::real_files()) {
+    SCOPED_TRACE(f);
+    std::string out = dir / "out.aam";
+    Outcome r = run({"optimize", f, "-o", out, "--simplify", "0.1", "-q"}, kCoreOnly);
+    ASSERT_EQ(r.code, 0) << describe(r);
+    Outcome v = run({"validate", "--strict", out});
+    EXPECT_EQ(v.code, 0) << describe(v);
+    aam::ReadResult doc = aam::read_file(out);
+    ASSERT_TRUE(doc.ok());
+    EXPECT_EQ(aam::check_document(*doc.document), "");
+    json c = compare_json({f, out});
+    const double h = c["fraction"]["symmetric"]["hausdorff"].get<double>();
+    EXPECT_TRUE(std::isfinite(h));
+    EXPECT_GE(h, 0.0);
+    const int before = c["a"]["triangle_count"].get<int>(), after = c["b"]["triangle_count"].get<int>();
+    EXPECT_LE(after, before);
+    // note: 10 % of a mesh of a few dozen triangles (a cone, an arrow) is a
+    // handful of triangles, where any simplifier cuts the shape; the bound
+    // is for meshes with triangles to spare.
+    if (before >= 500) {
+      EXPECT_LE(h, kRealFileErrorBound) << "triangles " << before << " -> " << after;
+    }
+    std::printf("[ real file ] %s: %d -> %d triangles, Hausdorff %.3g of the diagonal\n",
+                fs::path(f).filename().c_str(), c["a"]["triangle_count"].get<int>(),
+                c["b"]["triangle_count"].get<int>(), h);
+  }
 }
 
 // ---- run ------------------------------------------------------------------------

@@ -345,10 +345,11 @@ TEST(PluginLoading, TheCoreFiltersPassTheRegistrysChecks) {
   // Linked directly (aam_filters): each registration is accepted as is.
   FilterRegistry registry;
   for (const Filter* f : {&filters::cleanup_filter(), &filters::weld_filter(), &filters::compact_filter(),
-                          &filters::normals_filter(), &filters::split_filter(), &filters::reorder_filter()})
+                          &filters::normals_filter(), &filters::split_filter(), &filters::reorder_filter(),
+                          &filters::simplify_filter()})
     EXPECT_EQ(registry.add(f, "core", ""), "") << f->info().id;
-  EXPECT_EQ(ids(registry),
-            (std::vector<std::string>{"cleanup", "compact", "normals", "reorder", "split", "weld"}));
+  EXPECT_EQ(ids(registry), (std::vector<std::string>{"cleanup", "compact", "normals", "reorder", "simplify",
+                                                     "split", "weld"}));
 }
 
 TEST(PluginLoading, TheBuildRootHoldsExactlyTheCorePlugin) {
@@ -356,8 +357,8 @@ TEST(PluginLoading, TheBuildRootHoldsExactlyTheCorePlugin) {
   // never land there, or every aamopt run would warn about them.
   Loaded l = load({aam::testing::binary_dir()});
   EXPECT_TRUE(l.messages.empty()) << all_messages(l.messages);
-  EXPECT_EQ(ids(l.registry),
-            (std::vector<std::string>{"cleanup", "compact", "normals", "reorder", "split", "weld"}));
+  EXPECT_EQ(ids(l.registry), (std::vector<std::string>{"cleanup", "compact", "normals", "reorder", "simplify",
+                                                       "split", "weld"}));
   ASSERT_EQ(l.registry.plugins().size(), 1u);
   EXPECT_EQ(l.registry.plugins()[0].name, "core");
   EXPECT_EQ(fs::path(l.registry.plugins()[0].path).filename(), "aamopt_filter_core.so");

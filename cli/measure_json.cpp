@@ -1,0 +1,86 @@
+// The JSON pieces of `compare --json` (see measure_json.h).
+#include "measure_json.h"
+
+#include <cmath>
+
+namespace aam::cli {
+
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+Json number(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
+Json directed_json(const measure::DirectedDistance& d) {
+  Json j = distances_json(measure::SurfaceDistance::of(d));
+  j["sample_count"] = d.sample_count;
+  j["mean_error_bound"] = number(d.mean_error_bound);
+  j["rms_error_bound"] = number(d.rms_error_bound);
+  j["sampled_max"] = number(d.sampled_max);
+  return j;
+}
+
+Json stretch_json(const measure::UvStretch& s) {
+  if (!s.present()) return nullptr;
+  Json j;
+  j["triangle_count"] = s.triangle_count;
+  j["degenerate_uv_count"] = s.degenerate_uv_count;
+  j["surface_area"] = number(s.surface_area);
+  j["uv_area"] = number(s.uv_area);
+  j["l2"] = number(s.l2);
+  j["l2_normalized"] = number(s.l2_normalized);
+  j["l2_group_normalized"] = number(s.l2_group_normalized);
+  j["linf"] = number(s.linf);
+  return j;
+}
+
+} // namespace
+
+Json distances_json(const measure::Distances& d) {
+  Json j;
+  j["hausdorff"] = number(d.hausdorff);
+  j["mean"] = number(d.mean);
+  j["rms"] = number(d.rms);
+  return j;
+}
+
+Json distance_json(const measure::SurfaceDistance& d) {
+  Json j;
+  j["symmetric"] = distances_json(d.symmetric);
+  j["a_to_b"] = directed_json(d.a_to_b);
+  j["b_to_a"] = directed_json(d.b_to_a);
+  return j;
+}
+
+Json fraction_json(const measure::SurfaceDistance& d) {
+  Json j;
+  j["symmetric"] = distances_json(d.fraction(d.symmetric));
+  j["a_to_b"] = distances_json(d.fraction(measure::SurfaceDistance::of(d.a_to_b)));
+  j["b_to_a"] = distances_json(d.fraction(measure::SurfaceDistance::of(d.b_to_a)));
+  return j;
+}
+
+Json uv_stretch_json(const std::array<measure::UvStretch, 2>& a, const std::array<measure::UvStretch, 2>& b) {
+  Json layers = Json::array();
+  for (int layer = 0; layer < 2; ++layer) {
+    const measure::UvStretch &sa = a[layer], &sb = b[layer];
+    Json j;
+    j["layer"] = layer;
+    j["a"] = stretch_json(sa);
+    j["b"] = stretch_json(sb);
+    // note: l2_normalized is 0 only when nothing was measured (every
+    // triangle UV-degenerate); then there is no change to give either.
+    const bool both = sa.l2_normalized > 0 && sb.l2_normalized > 0;
+    if (both)
+      j["change"] = {{"l2_normalized", number(sb.l2_normalized - sa.l2_normalized)},
+                     {"l2_group_normalized", number(sb.l2_group_normalized - sa.l2_group_normalized)}};
+    else
+      j["change"] = nullptr;
+    layers.push_back(j);
+  }
+  return layers;
+}
+
+} // namespace aam::cli
