@@ -38,3 +38,7 @@ else
   exit 1
 fi
 echo "report: $out/report.json"
+echo
+spot="$root/data/samples/spot.aam"
+echo "== aamopt optimize $spot --simplify 0.5,0.25,0.1 (an LOD chain, each level measured against the input)"
+"$aamopt" optimize "$spot" -o "$out/spot.aam" --simplify 0.5,0.25,0.1 --normals --reorder --compare

@@ -839,7 +839,7 @@ inline bool keeps_orientation(const P3& m, const P3& x, const P3& y, const doubl
   // note: a new triangle thinner than 1e-6 of its base is as good as
   // degenerate (and would be after rounding to float).
   if (!(l1 > 1e-12 * base2 * base2)) return false;
-  return d > 0.2 * std::sqrt(l0 * l1);
+  return d > 0 && d * d > 0.04 * l0 * l1; // the angle between the normals below acos(0.2) = 78 degrees
 }
 } // namespace
 
