@@ -29,6 +29,7 @@
 #include <aam/aamio.h>
 #include <aam/filter.h>
 
+#include "bench_timing.h"
 #include "core_filters.h"
 #include "generators.h"
 #include "heap_tuning.h"
@@ -47,7 +48,11 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using aam::bench::Clock;
+using aam::bench::load_average;
+using aam::bench::seconds_since;
+using aam::bench::Timing;
+constexpr auto measure = aam::bench::measure_time;
 
 struct Options {
   size_t triangles = 1'000'000;
@@ -87,31 +92,6 @@ bool parse_args(int argc, char** argv, Options& o) {
     }
   }
   return true;
-}
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-struct Timing {
-  double best = 0, median = 0;
-};
-
-/// Best and median of `runs` calls of `once`, which returns the seconds of
-/// its timed part (so it can prepare and clean up off the clock).
-Timing measure(int runs, const std::function<double()>& once) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i)
-    t.push_back(once());
-  std::sort(t.begin(), t.end());
-  return {t.front(), t[t.size() / 2]};
-}
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  if (!(f >> a >> b >> c)) return "unknown";
-  return a + " " + b + " " + c;
 }
 
 /// Applies `f` with its defaults; exits on failure (a benchmark of a failing

@@ -25,6 +25,7 @@
 
 #include <aam/aamio.h>
 
+#include "bench_timing.h"
 #include "generators.h"
 
 // note: MeshIO.hh must come before the kernel header (OpenMesh requirement).
@@ -47,7 +48,11 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using aam::bench::Clock;
+using aam::bench::load_average;
+using aam::bench::seconds_since;
+using aam::bench::Timing;
+constexpr auto measure = aam::bench::measure_time;
 
 struct Options {
   size_t triangles = 1'000'000;
@@ -95,23 +100,6 @@ bool parse_args(int argc, char** argv, Options& o) {
     }
   }
   return true;
-}
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// Best and median of `runs` timings of `once`, which returns the seconds of
-/// its timed part (so that it can clean up after stopping the clock).
-struct Timing {
-  double best = 0, median = 0;
-};
-Timing measure(int runs, const std::function<double()>& once) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i)
-    t.push_back(once());
-  std::sort(t.begin(), t.end());
-  return {t.front(), t[t.size() / 2]};
 }
 
 /// The mesh as OBJ: every position, every texture vertex (the shared
@@ -168,13 +156,6 @@ bool write_file(const std::string& path, const std::string& bytes) {
   std::ofstream f(path, std::ios::binary);
   f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return static_cast<bool>(f);
-}
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  if (!(f >> a >> b >> c)) return "unknown";
-  return a + " " + b + " " + c;
 }
 
 struct Row {

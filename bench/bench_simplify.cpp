@@ -40,6 +40,7 @@
 #include <aam/filter.h>
 #include <aam/openmesh.h>
 
+#include "bench_timing.h"
 #include "core_filters.h"
 #include "generators.h"
 #include "heap_tuning.h"
@@ -70,7 +71,11 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using aam::bench::Clock;
+using aam::bench::load_average;
+using aam::bench::measure_time;
+using aam::bench::seconds_since;
+using aam::bench::Timing;
 
 struct InputMesh {
   const char* name;
@@ -163,31 +168,6 @@ bool parse_args(int argc, char** argv, Options& o) {
 [[noreturn]] void die(const std::string& message) {
   std::fprintf(stderr, "bench_simplify: %s\n", message.c_str());
   std::exit(1);
-}
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-struct Timing {
-  double best = 0, median = 0;
-};
-
-/// Best and median of `runs` calls of `once`, which returns the seconds of
-/// its timed part (so it can prepare and clean up off the clock).
-Timing measure_time(int runs, const std::function<double()>& once) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i)
-    t.push_back(once());
-  std::sort(t.begin(), t.end());
-  return {t.front(), t[t.size() / 2]};
-}
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  if (!(f >> a >> b >> c)) return "unknown";
-  return a + " " + b + " " + c;
 }
 
 /// A binary little-endian PLY of `float x y z` vertices and one `tristrips`

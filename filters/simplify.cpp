@@ -36,6 +36,7 @@
 //   bits. Normals no longer match the triangles and are cleared.
 #include "simplify.h"
 
+#include "common/hash.h"
 #include "common/merge.h"
 #include "common/remap.h"
 #include "core_filters.h"
@@ -80,15 +81,6 @@ std::array<int, 2> stream_layers(const Document& doc, const Object& o, const Gro
   return layer;
 }
 
-inline uint64_t mix(uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdull;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ull;
-  h ^= h >> 33;
-  return h;
-}
-
 ObjectWedges object_wedges(const Document& doc, const Object& o) {
   ObjectWedges w;
   size_t vclass_count = 0, tclass_count = 0;
@@ -117,7 +109,8 @@ ObjectWedges object_wedges(const Document& doc, const Object& o) {
           }
         const std::array<uint32_t, 3> key = {vclass[v], tex[0] == kDropped ? kDropped : tclass[tex[0]],
                                              tex[1] == kDropped ? kDropped : tclass[tex[1]]};
-        uint64_t h = mix((uint64_t(key[0]) << 32 | key[1]) ^ mix(uint64_t(key[2]) + 0x9E3779B97F4A7C15ull));
+        uint64_t h =
+            mix64((uint64_t(key[0]) << 32 | key[1]) ^ mix64(uint64_t(key[2]) + 0x9E3779B97F4A7C15ull));
         for (size_t slot = h & mask;; slot = (slot + 1) & mask) {
           const uint32_t e = table[slot];
           if (e == kDropped) {
@@ -552,7 +545,9 @@ FilterInfo make_info() {
   smoothing.name = "keep_smoothing";
   smoothing.type = ParamType::Bool;
   smoothing.label = "Keep smoothing borders";
-  smoothing.help = "Treat smoothing-group borders (and mask-0 faces) as feature lines (with SmGEnabled).";
+  smoothing.help =
+      "Treat smoothing-group borders (and the edges of flat mask-0 faces not coplanar with their "
+      "neighbour) as feature lines (with SmGEnabled).";
   smoothing.default_value = kSimplifyDefaults.keep_smoothing;
   info.params.push_back(smoothing);
 

@@ -42,8 +42,9 @@ struct SimplifyOptions {
   /// counts against geometric error. Must be >= 0. Default 1.
   double uv_weight = 1;
   double lightmap_weight = 1;
-  /// Smoothing-group borders (masks sharing no bit, and mask-0 faces) are
-  /// feature lines. Default true; without SmGEnabled they never are.
+  /// Smoothing-group borders (masks sharing no bit, and the edges of mask-0
+  /// faces, except between two coplanar mask-0 faces, which render alike)
+  /// are feature lines. Default true; without SmGEnabled they never are.
   bool keep_smoothing = true;
   SimplifyScope scope = SimplifyScope::Scene;
 };

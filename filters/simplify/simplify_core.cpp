@@ -22,6 +22,8 @@
 //   that no surviving triangle flips or degenerates in any frame.
 #include "simplify_core.h"
 
+#include "common/hash.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -56,15 +58,6 @@ inline uint32_t float_bits(float f) {
   uint32_t u;
   std::memcpy(&u, &f, sizeof u);
   return u;
-}
-
-inline uint64_t mix(uint64_t h) {
-  h ^= h >> 33;
-  h *= 0xff51afd7ed558ccdull;
-  h ^= h >> 33;
-  h *= 0xc4ceb9fe1a85ec53ull;
-  h ^= h >> 33;
-  return h;
 }
 
 /// A candidate collapse. mode kMerge: v0 and v1 (both interior) merge at
@@ -152,6 +145,7 @@ private:
   void build_faces();
   void build_adjacency();
   void classify();
+  bool coplanar(uint32_t f, uint32_t g) const;
   void build_quadrics();
   // ---- passes ----
   bool pass(size_t target);
@@ -270,11 +264,11 @@ void Engine::build_vertices() {
   wedge_vertex_.assign(n, kNone);
   const uint32_t* component = in_.vertex_component;
   auto hash = [&](size_t i) {
-    uint64_t h = 0x9E3779B97F4A7C15ull ^ (component ? mix(uint64_t(component[i]) + 1) : 0);
+    uint64_t h = 0x9E3779B97F4A7C15ull ^ (component ? mix64(uint64_t(component[i]) + 1) : 0);
     for (size_t f = 0; f < frames_; ++f) {
       const float* p = in_.positions + (f * n + i) * 3;
-      h = mix(h ^ (uint64_t(float_bits(p[0])) << 32 | float_bits(p[1])));
-      h = mix(h ^ float_bits(p[2]));
+      h = mix64(h ^ (uint64_t(float_bits(p[0])) << 32 | float_bits(p[1])));
+      h = mix64(h ^ float_bits(p[2]));
     }
     return h;
   };
@@ -378,6 +372,29 @@ void Engine::build_adjacency() {
   }
 }
 
+/// Whether faces f and g (live face indices) lie in one plane in every
+/// frame: their normals within about 0.1 degree (cos >= 1 - 1.5e-6).
+bool Engine::coplanar(uint32_t f, uint32_t g) const {
+  for (size_t fr = 0; fr < frames_; ++fr) {
+    double n[2][3];
+    for (int k = 0; k < 2; ++k) {
+      const uint32_t* v = &fv_[3 * size_t(k == 0 ? f : g)];
+      const P3 &a = pos(fr, v[0]), &b = pos(fr, v[1]), &c = pos(fr, v[2]);
+      const double e1[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
+      const double e2[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
+      n[k][0] = e1[1] * e2[2] - e1[2] * e2[1];
+      n[k][1] = e1[2] * e2[0] - e1[0] * e2[2];
+      n[k][2] = e1[0] * e2[1] - e1[1] * e2[0];
+    }
+    const double d = n[0][0] * n[1][0] + n[0][1] * n[1][1] + n[0][2] * n[1][2];
+    const double l0 = n[0][0] * n[0][0] + n[0][1] * n[0][1] + n[0][2] * n[0][2];
+    const double l1 = n[1][0] * n[1][0] + n[1][1] * n[1][1] + n[1][2] * n[1][2];
+    constexpr double kCos = 1.0 - 1.5e-6;
+    if (!(d > 0 && d * d >= kCos * kCos * l0 * l1)) return false;
+  }
+  return true;
+}
+
 void Engine::classify() {
   const size_t nc = live_ * 3;
   opposite_.assign(nc, kBorderEdge);
@@ -417,6 +434,11 @@ void Engine::classify() {
         if (in_.face_smoothing) {
           const uint32_t mf = in_.face_smoothing[fsrc_[f]], mg = in_.face_smoothing[fsrc_[g]];
           feat = (mf & mg) == 0;
+          // note: two flat (mask 0) faces in one plane render with the same
+          // normal, so the edge between them shows nothing: 3ds Max exports
+          // with smoothing off (every mask 0) would otherwise lock every
+          // vertex, even on a subdivided plane.
+          if (feat && mf == 0 && mg == 0 && coplanar(f, g)) feat = false;
         }
         if (in_.face_region && in_.face_region[fsrc_[f]] != in_.face_region[fsrc_[g]]) feat = true;
         // note: wedges compare by index; the caller gives one index per

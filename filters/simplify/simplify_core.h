@@ -22,7 +22,8 @@ namespace aam::filters::simplify_core {
 /// them. An edge is a feature line, which the simplifier keeps, when it is
 /// an open border (one triangle), an attribute seam (the wedges of its two
 /// triangles differ at either end), a smoothing border (the masks of its two
-/// triangles share no bit, or one is 0) or a region border (different region
+/// triangles share no bit, or one is 0 — but not two coplanar mask-0
+/// triangles, flat-shaded alike) or a region border (different region
 /// ids); an edge of more than two triangles locks its vertices.
 struct CoreMesh {
   size_t vertex_count = 0;

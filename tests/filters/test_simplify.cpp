@@ -347,6 +347,37 @@ TEST(Simplify, FoldedGridWithOneSmoothingGroupKeepsTheCrease) {
   expect_folded_sheet_minimal(doc);
 }
 
+TEST(Simplify, FlatShadedPlanesSimplifyAsSmoothOnes) {
+  // Every mask 0 (3ds Max with smoothing off): each face is flat-shaded, so
+  // an edge between two faces shows only where they are not coplanar. The
+  // two planes of the sheet render the same at 4 triangles; the fold stays.
+  Document doc = one_object_doc(folded_sheet(0, 0));
+  ASSERT_TRUE(doc.smoothing_groups_enabled);
+  const SimplifyReport r = run(doc, with_ratio(0.01));
+  EXPECT_EQ(r.target, 4u);
+  expect_folded_sheet_minimal(doc);
+  for (const Triangle& t : doc.objects[0].groups[0].triangles)
+    EXPECT_EQ(t.smoothing, 0u);
+}
+
+TEST(Simplify, FlatShadedFacetsAreHardEdges) {
+  // A faceted sphere with mask 0: no two faces share a plane, every edge
+  // is a hard edge of the rendering, so nothing may collapse.
+  Object o = sphere_object(16, 8, 0.0);
+  for (Triangle& t : o.groups[0].triangles)
+    t.smoothing = 0;
+  Document doc = one_object_doc(o);
+  const Document before = doc;
+  const SimplifyReport r = run(doc, with_ratio(0.25));
+  EXPECT_EQ(r.collapses, 0u);
+  EXPECT_EQ(doc.triangle_count(), before.triangle_count());
+  // With the same masks as 1 (one smoothing group) the sphere simplifies.
+  Object smooth = sphere_object(16, 8, 0.0);
+  Document smooth_doc = one_object_doc(smooth);
+  run(smooth_doc, with_ratio(0.25));
+  EXPECT_LT(smooth_doc.triangle_count(), before.triangle_count() / 2);
+}
+
 TEST(Simplify, SquareCornersCostErrorSoMaxErrorKeepsThem) {
   // With target_triangles 1 only the error can stop before the square loses
   // a corner: every collapse in the plane and along the straight borders
