@@ -66,6 +66,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
 
@@ -472,6 +473,10 @@ int main(int argc, char** argv) {
         return r;
       };
 
+      // meshoptimizer on the same arrays, timed alternately with the core.
+      Row mopt_row = base("meshoptimizer");
+      std::vector<uint32_t> mopt_dst(flat.indices.size());
+      size_t mopt_count = 0;
       // The core, on the flat arrays (no attributes, no smoothing masks, one region).
       {
         Row r = base("aamopt core");
@@ -484,14 +489,26 @@ int main(int argc, char** argv) {
         core::CoreOptions o;
         o.target_triangles = target;
         core::CoreResult result;
-        r.time = measure_time(opt.repeat, [&] {
-          const auto t0 = Clock::now();
-          core::CoreResult res = core::simplify_mesh(m, o);
-          const double s = seconds_since(t0);
-          result = std::move(res); // the previous result is freed off the clock
-          return s;
-        });
+        // note: the core and meshoptimizer run alternately, so that the
+        // machine's slow phases cost both and t/mopt holds still.
+        std::tie(r.time, mopt_row.time) = aam::bench::measure_time_alternating(
+            opt.repeat,
+            [&] {
+              const auto t0 = Clock::now();
+              core::CoreResult res = core::simplify_mesh(m, o);
+              const double s = seconds_since(t0);
+              result = std::move(res); // the previous result is freed off the clock
+              return s;
+            },
+            [&] {
+              const auto t0 = Clock::now();
+              mopt_count =
+                  meshopt_simplify(mopt_dst.data(), flat.indices.data(), flat.indices.size(), flat.xyz.data(),
+                                   flat.vertex_count(), 3 * sizeof(float), 3 * target, FLT_MAX, 0, nullptr);
+              return seconds_since(t0);
+            });
         r.runs = opt.repeat;
+        mopt_row.runs = opt.repeat;
         r.output = opt.out + "/" + tag + "_aamopt-core.ply";
         write_ply(r.output, result.positions, result.indices.data(), result.indices.size());
         char note[160];
@@ -520,22 +537,10 @@ int main(int argc, char** argv) {
         write_ply(r.output, out.xyz, out.indices.data(), out.indices.size());
         rows.push_back(r);
       }
-      // meshoptimizer on the same arrays.
-      {
-        Row r = base("meshoptimizer");
-        std::vector<uint32_t> dst(flat.indices.size());
-        size_t count = 0;
-        r.time = measure_time(opt.repeat, [&] {
-          const auto t0 = Clock::now();
-          count = meshopt_simplify(dst.data(), flat.indices.data(), flat.indices.size(), flat.xyz.data(),
-                                   flat.vertex_count(), 3 * sizeof(float), 3 * target, FLT_MAX, 0, nullptr);
-          return seconds_since(t0);
-        });
-        r.runs = opt.repeat;
-        r.output = opt.out + "/" + tag + "_meshoptimizer.ply";
-        write_ply(r.output, flat.xyz, dst.data(), count);
-        rows.push_back(r);
-      }
+      // meshoptimizer's row, after ours as before.
+      mopt_row.output = opt.out + "/" + tag + "_meshoptimizer.ply";
+      write_ply(mopt_row.output, flat.xyz, mopt_dst.data(), mopt_count);
+      rows.push_back(mopt_row);
       for (const Row& p : peers.rows)
         if (p.mesh == name && std::fabs(p.ratio - ratio) < 1e-12) {
           rows.push_back(p);

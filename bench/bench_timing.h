@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace aam::bench {
@@ -30,6 +31,21 @@ inline Timing measure_time(int runs, const std::function<double()>& once) {
     t.push_back(once());
   std::sort(t.begin(), t.end());
   return {t.front(), t[t.size() / 2]};
+}
+
+/// measure_time for two contenders, run alternately (a, b, a, b, ...): a
+/// slow phase of a shared machine then costs both, so their ratio is
+/// steadier than that of two separate series.
+inline std::pair<Timing, Timing> measure_time_alternating(int runs, const std::function<double()>& a,
+                                                          const std::function<double()>& b) {
+  std::vector<double> ta, tb;
+  for (int i = 0; i < runs; ++i) {
+    ta.push_back(a());
+    tb.push_back(b());
+  }
+  std::sort(ta.begin(), ta.end());
+  std::sort(tb.begin(), tb.end());
+  return {{ta.front(), ta[ta.size() / 2]}, {tb.front(), tb[tb.size() / 2]}};
 }
 
 /// The first three fields of /proc/loadavg, or "unknown".
