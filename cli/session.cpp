@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <cctype>
 #include <cmath>
@@ -304,13 +305,41 @@ int run_session(const SessionRequest& request) {
         return kExitInvalidInput;
       }
       out.measured = m.distance;
+      // note: measuring takes seconds per level; Ctrl-C must still win.
+      if (host::interrupt_requested()) {
+        print_error(in, "cancelled; " + not_written);
+        return kExitCancelled;
+      }
     }
   }
   for (Output& out : outputs)
     out.bytes = write_string(out.doc, w);
-  for (const Output& out : outputs)
-    if (Status s = write_bytes_atomic(out.file, out.bytes); !s.ok()) {
+  // Every file to a temporary first, then all renamed: a failed write (disk
+  // full) leaves none of the levels, not the first few.
+  std::vector<std::string> temporaries;
+  auto discard = [&] {
+    for (const std::string& t : temporaries)
+      ::unlink(t.c_str());
+  };
+  for (const Output& out : outputs) {
+    std::string tmp;
+    if (Status s = write_temporary(out.file, out.bytes, &tmp); !s.ok()) {
+      discard();
       print_status_error(out.file, s);
+      return kExitIoError;
+    }
+    temporaries.push_back(std::move(tmp));
+  }
+  if (host::interrupt_requested()) {
+    discard();
+    print_error(in, "cancelled; " + not_written);
+    return kExitCancelled;
+  }
+  for (size_t i = 0; i < outputs.size(); ++i)
+    if (Status s = rename_temporary(temporaries[i], outputs[i].file); !s.ok()) {
+      for (size_t j = i + 1; j < outputs.size(); ++j)
+        ::unlink(temporaries[j].c_str());
+      print_status_error(outputs[i].file, s);
       return kExitIoError;
     }
   const std::string encoding =

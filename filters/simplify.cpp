@@ -443,6 +443,7 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
     r.feature_vertices += result.stats.feature_vertices;
     r.locked_vertices += result.stats.locked_vertices;
     r.collapses += result.stats.collapses;
+    r.degenerate_triangles += result.stats.degenerate_triangles;
     // The core copied what it needs: the input arrays can go now.
     b.positions = {};
     b.attribute_values = {};
@@ -600,12 +601,15 @@ public:
     result.add("locked_vertices", static_cast<int64_t>(r.locked_vertices));
     result.add("collapses", static_cast<int64_t>(r.collapses));
     result.add("normals_dropped", static_cast<int64_t>(r.normals_dropped));
+    result.add("degenerate_triangles", static_cast<int64_t>(r.degenerate_triangles));
     result.summary = std::to_string(r.triangles_before) + " -> " + std::to_string(r.triangles_after) +
                      " triangles (target " + std::to_string(r.target) + "), error " + number(r.error) +
                      " of the diagonal; " + std::to_string(r.feature_vertices) +
                      " vertices on feature lines, " + std::to_string(r.locked_vertices) + " locked";
     if (r.objects_skipped > 0)
       result.summary += "; " + std::to_string(r.objects_skipped) + " object(s) unchanged (SKIN: Y or C_List)";
+    if (r.degenerate_triangles > 0)
+      result.summary += "; " + std::to_string(r.degenerate_triangles) + " degenerate triangles dropped";
     if (r.normals_dropped > 0) result.summary += "; normals cleared (run normals after)";
     return result;
   }

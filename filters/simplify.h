@@ -69,34 +69,47 @@ struct SimplifyReport {
   size_t objects_skipped = 0; ///< SKIN: Y or a C_List not one color per vertex: unchanged
   size_t feature_vertices = 0, locked_vertices = 0;
   size_t collapses = 0;
-  size_t normals_dropped = 0; ///< objects whose normals were cleared (run normals after)
+  size_t normals_dropped = 0;      ///< objects whose normals were cleared (run normals after)
+  size_t degenerate_triangles = 0; ///< dropped: two corners at one position (in every frame)
 };
 
 /// Simplifies every object in place; fills `report` if given.
 ///
 /// The stop: ratio and target_triangles give a triangle target (the smaller
 /// one), max_error an error limit; whichever is reached first stops, or when
-/// no valid collapse is left.
+/// no valid collapse is left. The targets count the triangles of the objects
+/// simplified (skipped objects keep theirs on top); with scope Object each
+/// object gets its share of target_triangles, rounded (at least 1), so the
+/// shares may sum to a little more. A collapse removes one or two
+/// triangles: a target can be undershot by one.
 ///
 /// What is kept: vertices at one position (in every Full frame) are one
 /// vertex, whatever the exporter split; an edge is a feature line when it is
 /// an open border, a UV seam of either layer (the corners' UVs differ across
 /// it), a smoothing border, or a border between groups (so sub-materials);
 /// vertices on a feature line move only along it, onto a neighbour on the
-/// line, and corners of feature lines never move. Every collapse keeps the
+/// line, and junctions of feature lines (1 or 3 and more feature edges)
+/// never move; a vertex where one line turns (a rectangle's corner) moves
+/// only along the line, and only when the target leaves no cheaper collapse
+/// (a max_error keeps it). A feature line that closes on itself (the
+/// outline of a UV island, a hole) keeps at least three edges, so no island
+/// vanishes. Vertices of more than 256 corners (pathological fans) never
+/// move, nor do their neighbours. Every collapse keeps the
 /// mesh manifold where it was (link condition) and no triangle turns by
 /// more than about 78 degrees or degenerates, in any frame. Triangles keep
 /// their group, smoothing mask and corner order; vertices that did not move
 /// keep their positions and UVs bit for bit.
 ///
 /// Full animation: one simplification for all frames (the errors of every
-/// frame summed), so every frame keeps the same topology. Characters
+/// frame summed for the order, averaged for max_error and the reports), so
+/// every frame keeps the same topology. Characters
 /// (AAM_CHARACTER, AAM_AVATAR): always per object, in the object's own frame.
 ///
 /// After it, V_List and TV_List are minimal (equal positions and equal UVs
 /// shared, as compact leaves them); normals are cleared (run `normals`
-/// after). Objects with SKIN: Y or a C_List not one color per vertex are left
-/// unchanged and counted.
+/// after). Triangles with two corners at one position in every frame (no
+/// area, no edge to collapse) are dropped and counted. Objects with SKIN: Y or a C_List not one color per
+/// vertex are left unchanged and counted.
 ///
 /// Returns InvalidInput (document unchanged) for an option out of range or a
 /// document check_document rejects; Cancelled when `progress` asks, with the

@@ -33,6 +33,8 @@ namespace aam::filters::simplify_core {
 namespace {
 
 constexpr uint32_t kNone = UINT32_MAX;
+/// Vertices with more corners than this are locked with their ring (classify()).
+constexpr uint32_t kMaxValence = 256;
 constexpr uint8_t kNext[3] = {1, 2, 0};
 constexpr uint8_t kPrev[3] = {2, 0, 1};
 
@@ -75,8 +77,9 @@ constexpr uint32_t kMerge = 0, kMove = 1;
 /// What a collapse costs. For each frame, Q is the quadric error at the new
 /// position (the integral over the merged faces of the squared distance to
 /// their planes, plus the weighted attribute terms) and A the area merged.
-/// `normalized` sums Q / A, a squared distance, which max_error limits and
-/// the reports give. `rank`, which orders the collapses, sums Q / sqrt(A):
+/// `normalized` is the mean over the frames of Q / A, a squared distance
+/// (the attribute terms counted in frame 0), which max_error limits and the
+/// reports give, whatever the number of frames. `rank`, which orders the collapses, sums Q / sqrt(A):
 /// ranking by Q / A alone lets large flat-ish triangles grow into long
 /// slivers (higher mean error: 1.32x PyMeshLab's on nefertiti at 10 %),
 /// ranking by Q alone makes small features cheap to destroy (Hausdorff
@@ -417,6 +420,18 @@ void Engine::classify() {
   // vertex is b.
   for (uint32_t a = 0; a < nv_; ++a) {
     const uint32_t begin = offsets_[a], end = offsets_[a + 1];
+    if (end - begin > kMaxValence) {
+      // note: the search below is quadratic in the valence; a hub of a
+      // pathological fan (tens of thousands of triangles on one vertex)
+      // would take minutes. Such a vertex and its ring never move: their
+      // edges are marked non-manifold, which locks both ends.
+      for (uint32_t i = begin; i < end; ++i) {
+        opposite_[corners_[i]] = kNonManifold;
+        locked[ring_[i].next] = locked[ring_[i].prev] = 1;
+      }
+      locked[a] = 1;
+      continue;
+    }
     for (uint32_t i = begin; i < end; ++i) {
       const uint32_t c = corners_[i], b = ring_[i].next;
       uint32_t n_opp = 0, opp = kNone, n_same = 0;
@@ -666,6 +681,7 @@ bool Engine::evaluate_move(uint32_t v, uint32_t t, const SidePairs& s, Cost& cos
     e.rank += rank_of(ea, w);
     e.normalized += w > 0 ? ea / w : 0.0;
   }
+  e.normalized /= double(frames_);
   cost = e;
   return true;
 }
@@ -744,6 +760,7 @@ Cost Engine::evaluate_merge(uint32_t v0, uint32_t v1, uint32_t w0, uint32_t w1, 
     e.rank += rank_of(best, g.w);
     e.normalized += g.w > 0 ? best / g.w : 0.0;
   }
+  e.normalized /= double(frames_);
   return e;
 }
 
@@ -873,6 +890,18 @@ bool Engine::check_collapse(const Collapse& c, const double* p, SidePairs& sides
     sides.from[0] = vwedge_[v0];
     sides.to[0] = vwedge_[v1];
   }
+  // A feature line u - v0 - v1 becomes u - v1. Where u and v1 are already
+  // joined by a feature edge, the line is a loop of three edges (the
+  // outline of a UV island, a hole): one more collapse would close it and
+  // the island would vanish, so the loop stays a triangle.
+  uint32_t line_other = kNone;
+  if (c.mode == kMove && kind_[v0] == kFeature) {
+    line_other = fn_[2 * v0] == v1 ? fn_[2 * v0 + 1] : fn_[2 * v0];
+    if (line_other == v1) return false;
+    if (line_other != kNone && kind_[v1] == kFeature &&
+        (fn_[2 * v1] == line_other || fn_[2 * v1 + 1] == line_other))
+      return false;
+  }
   // The live faces around both ends, after this pass's remap; the faces on
   // the edge give the third vertices.
   uint32_t third[2];
@@ -906,6 +935,11 @@ bool Engine::check_collapse(const Collapse& c, const double* p, SidePairs& sides
     fan0_.push_back({x, y});
   }
   if (thirds == 0) return false;
+  // note: with v1 or u locked (a junction) the edge u - v1 is not known to be
+  // a feature edge; when it is an edge of the collapsed faces, be safe.
+  if (line_other != kNone && (kind_[v1] != kFeature || kind_[line_other] != kFeature))
+    for (int i = 0; i < thirds; ++i)
+      if (third[i] == line_other) return false;
   sides.faces = static_cast<uint32_t>(thirds);
   for (uint32_t i = offsets_[v1]; i < offsets_[v1 + 1]; ++i) {
     const uint32_t x = rv(ring_[i].next), y = rv(ring_[i].prev);
@@ -1074,9 +1108,10 @@ bool Engine::pass(size_t target) {
   return removed_in_pass_ > 0;
 }
 
-/// The plane quadrics' part of a collapse's error at its new position p
-/// (summed over the frames, as the ranking does); called after apply(), which
-/// added v0's quadrics to v1's.
+/// The plane quadrics' part of a collapse's normalized error at its new
+/// position p (averaged over the frames, as Cost::normalized is); called
+/// after apply(), which added v0's quadrics to v1's. At most the collapse's
+/// `limit` (its float rounding aside, hence the clamp).
 double Engine::geometric_error(const Collapse& c, const double* p) const {
   double e = 0;
   for (size_t f = 0; f < frames_; ++f) {
@@ -1084,7 +1119,7 @@ double Engine::geometric_error(const Collapse& c, const double* p) const {
     const double qe = quadric_eval(q, p[3 * f], p[3 * f + 1], p[3 * f + 2]);
     e += q.w > 0 ? std::max(qe, 0.0) / q.w : 0.0;
   }
-  return e;
+  return std::min(e / double(frames_), double(c.limit));
 }
 
 void Engine::finish_pass() {

@@ -49,7 +49,7 @@ std::optional<std::string> read_bytes(const std::string& path, std::string* erro
   return bytes;
 }
 
-Status write_bytes_atomic(const std::string& path, std::string_view bytes) {
+Status write_temporary(const std::string& path, std::string_view bytes, std::string* temporary) {
   // The temporary lives in the same directory, so rename() is atomic.
   std::string tmp = path + ".tmp-XXXXXX";
   int fd = ::mkstemp(tmp.data());
@@ -75,12 +75,23 @@ Status write_bytes_atomic(const std::string& path, std::string_view bytes) {
     ::unlink(tmp.c_str());
     return Status::io(path + ": write failed: " + why);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  *temporary = std::move(tmp);
+  return Status::success();
+}
+
+Status rename_temporary(const std::string& temporary, const std::string& path) {
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
     std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
+    ::unlink(temporary.c_str());
     return Status::io(path + ": cannot replace the file: " + why);
   }
   return Status::success();
+}
+
+Status write_bytes_atomic(const std::string& path, std::string_view bytes) {
+  std::string tmp;
+  if (Status s = write_temporary(path, bytes, &tmp); !s.ok()) return s;
+  return rename_temporary(tmp, path);
 }
 
 } // namespace aam

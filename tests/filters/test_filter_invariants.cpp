@@ -507,10 +507,11 @@ Document odd_objects() {
 
 // ---- the tests ------------------------------------------------------------------
 
-TEST(FilterInvariants, TheFiveFiltersAreRegisteredWithDistinctIds) {
+TEST(FilterInvariants, TheCoreFiltersAreRegisteredWithDistinctIds) {
   std::set<std::string> ids;
   for (const Filter* f : {&filters::cleanup_filter(), &filters::weld_filter(), &filters::compact_filter(),
-                          &filters::normals_filter(), &filters::split_filter(), &filters::reorder_filter()}) {
+                          &filters::normals_filter(), &filters::split_filter(), &filters::reorder_filter(),
+                          &filters::simplify_filter()}) {
     const FilterInfo& info = f->info();
     EXPECT_TRUE(is_snake_case(info.id)) << info.id;
     EXPECT_TRUE(ids.insert(info.id).second) << info.id;
@@ -524,7 +525,8 @@ TEST(FilterInvariants, TheFiveFiltersAreRegisteredWithDistinctIds) {
       EXPECT_EQ(set.set(info, p.name, p.default_value), "") << info.id << "." << p.name;
     }
   }
-  EXPECT_EQ(ids, (std::set<std::string>{"cleanup", "weld", "compact", "normals", "split", "reorder"}));
+  EXPECT_EQ(ids,
+            (std::set<std::string>{"cleanup", "weld", "compact", "normals", "split", "reorder", "simplify"}));
 }
 
 TEST(FilterInvariants, FullAnimationKeepsFourFramesAndItsMotion) {

@@ -711,6 +711,109 @@ TEST(Simplify, FullAnimationKeepsEveryFrame) {
       EXPECT_GT(face_normal(out, t, f).z, 0) << "frame " << f;
 }
 
+TEST(Simplify, MaxErrorMeansTheSameWhateverTheFrameCount) {
+  // The same curved sheet as 1 frame and as a Full animation of 4 equal
+  // frames: per frame the errors are equal, so a max_error (a distance)
+  // must stop both at the same place, and report the same error.
+  auto sheet = [] {
+    Object o = grid_object(16, 16);
+    for (Vec3& v : o.positions)
+      v.z = float(0.2 * std::sin(kPi * v.x) * std::sin(kPi * v.y));
+    return o;
+  };
+  Document one = one_object_doc(sheet());
+  Document four = one_object_doc(sheet());
+  four.header = Header::MeshMultiframe;
+  four.animation_mode = AnimationMode::Full;
+  four.frame_count = 4;
+  four.frame_labels = {0, 1, 2, 3};
+  for (int f = 1; f < 4; ++f)
+    four.objects[0].frame_positions.push_back(four.objects[0].positions);
+  ASSERT_EQ(check_document(four), "");
+  SimplifyOptions options;
+  options.ratio = 0;
+  options.max_error = 0.004;
+  const SimplifyReport r1 = run(one, options);
+  const SimplifyReport r4 = run(four, options);
+  EXPECT_LT(one.triangle_count(), 512u) << "the limit must allow some collapses";
+  EXPECT_GT(one.triangle_count(), 2u) << "and stop some";
+  EXPECT_EQ(four.triangle_count(), one.triangle_count());
+  EXPECT_NEAR(r4.quadric_error, r1.quadric_error, 1e-6);
+  EXPECT_LE(r4.quadric_error, options.max_error);
+}
+
+// ---- UV islands -------------------------------------------------------------------
+
+TEST(Simplify, ASmallUvIslandIsNeverCollapsedAway) {
+  // An 8 x 8 grid mapped by position (u = x, v = y), except one quad in the
+  // middle whose two triangles are an island of their own in the atlas
+  // (u + 10): its outline is a seam loop of 4 edges. At the smallest
+  // targets the loop may shrink to a triangle, never to nothing.
+  Object o = grid_object(8, 8);
+  const size_t island_quad = 3 * 8 + 4; // quad (4, 3)
+  Group& g = o.groups[0];
+  for (size_t t = 0; t < g.triangles.size(); ++t) {
+    const bool island = t / 2 == island_quad;
+    TexTriangle ti;
+    for (size_t c = 0; c < 3; ++c) {
+      const Vec3& p = o.positions[g.triangles[t].v[c]];
+      ti[c] = static_cast<uint32_t>(o.tex_coords.size());
+      o.tex_coords.push_back({p.x + (island ? 10.f : 0.f), p.y});
+    }
+    g.tex[0].push_back(ti);
+  }
+  for (double ratio : {0.25, 0.05, 0.01}) {
+    SCOPED_TRACE("ratio " + std::to_string(ratio));
+    Document doc = one_object_doc(o);
+    ASSERT_EQ(check_document(doc), "");
+    run(doc, with_ratio(ratio));
+    const Object& out = doc.objects[0];
+    size_t island_triangles = 0;
+    for (size_t t = 0; t < out.groups[0].triangles.size(); ++t) {
+      int on_island = 0;
+      for (uint32_t ti : out.groups[0].tex[0][t])
+        on_island += out.tex_coords[ti].x >= 5.f;
+      EXPECT_TRUE(on_island == 0 || on_island == 3) << "a triangle straddles the island's seam";
+      island_triangles += on_island == 3;
+    }
+    EXPECT_GE(island_triangles, 1u);
+  }
+}
+
+// ---- pathological valence -----------------------------------------------------------
+
+TEST(Simplify, AHubOfThousandsOfTrianglesStaysAndTheRestSimplifies) {
+  // A disk fan of 3000 triangles around one hub vertex, next to an 8 x 8
+  // grid: the hub and its ring are locked (no quadratic search around it),
+  // the grid still simplifies, the result is valid.
+  Object o = grid_object(8, 8, 1, 1, 5, 0);
+  const uint32_t hub = static_cast<uint32_t>(o.positions.size());
+  o.positions.push_back({0, 0, 0});
+  const int n = 3000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * kPi * i / n;
+    o.positions.push_back({float(std::cos(a)), float(std::sin(a)), 0});
+  }
+  for (int i = 0; i < n; ++i)
+    o.groups[0].triangles.push_back(tri(hub, hub + 1 + uint32_t(i), hub + 1 + uint32_t((i + 1) % n), 1));
+  Document doc = one_object_doc(o);
+  ASSERT_EQ(check_document(doc), "");
+  SimplifyOptions options;
+  options.ratio = 0;
+  options.target_triangles = n + 64; // the grid's half, if the fan gives nothing
+  const SimplifyReport r = run(doc, options);
+  EXPECT_GE(r.locked_vertices, size_t(n) + 1);
+  // (a collapse removes one or two triangles: the target may be undershot by one)
+  EXPECT_LE(doc.triangle_count(), size_t(n) + 64);
+  EXPECT_GE(doc.triangle_count(), size_t(n) + 63);
+  EXPECT_TRUE(positions_of(doc.objects[0]).count(key(Vec3{0, 0, 0})));
+  size_t grid_triangles = 0;
+  for (const Triangle& t : doc.objects[0].groups[0].triangles)
+    grid_triangles += doc.objects[0].positions[t.v[0]].x >= 5.f;
+  EXPECT_GE(grid_triangles, 63u);
+  EXPECT_LE(grid_triangles, 64u);
+}
+
 // ---- sub-materials ----------------------------------------------------------------
 
 /// A unit box, each face an n x n grid of its own vertices (shared positions

@@ -93,6 +93,15 @@ std::optional<std::string> read_bytes(const std::string& path, std::string* erro
 /// rename. The temporary is removed on failure.
 Status write_bytes_atomic(const std::string& path, std::string_view bytes);
 
+/// write_bytes_atomic in two halves, for outputs that must appear together
+/// (the levels of an LOD chain): write every temporary first, then rename
+/// them. write_temporary writes `bytes` to a new file next to `path`
+/// (flushed to disk, with the permissions of `path` or rw-r--r--) and sets
+/// `*temporary` to its name; on failure nothing is left behind.
+Status write_temporary(const std::string& path, std::string_view bytes, std::string* temporary);
+/// Renames a temporary from write_temporary onto `path`; removes it on failure.
+Status rename_temporary(const std::string& temporary, const std::string& path);
+
 const char* header_tag(Header header);               ///< "AAM_MESH", ... ("" for None)
 const char* animation_mode_name(AnimationMode mode); ///< "None", "Full", "Keyframe"
 const char* encoding_name(Encoding encoding);        ///< "text", "binary"
