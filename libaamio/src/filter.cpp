@@ -200,7 +200,8 @@ std::string ParamSet::set_text(const FilterInfo& info, std::string_view name, st
 const ParamValue& ParamSet::get(std::string_view name) const {
   for (const auto& [n, v] : values_)
     if (n == name) return v;
-  throw std::logic_error("ParamSet: no parameter '" + std::string(name) + "' (a filter asked for a name it did not declare)");
+  throw std::logic_error("ParamSet: no parameter '" + std::string(name) +
+                         "' (a filter asked for a name it did not declare)");
 }
 
 namespace {
@@ -210,13 +211,21 @@ template <class T> const T& typed(const ParamValue& v, std::string_view name) {
 }
 } // namespace
 
-bool ParamSet::get_bool(std::string_view name) const { return typed<bool>(get(name), name); }
-int64_t ParamSet::get_int(std::string_view name) const { return typed<int64_t>(get(name), name); }
-double ParamSet::get_float(std::string_view name) const { return typed<double>(get(name), name); }
+bool ParamSet::get_bool(std::string_view name) const {
+  return typed<bool>(get(name), name);
+}
+int64_t ParamSet::get_int(std::string_view name) const {
+  return typed<int64_t>(get(name), name);
+}
+double ParamSet::get_float(std::string_view name) const {
+  return typed<double>(get(name), name);
+}
 const std::string& ParamSet::get_string(std::string_view name) const {
   return typed<std::string>(get(name), name);
 }
-Color ParamSet::get_color(std::string_view name) const { return typed<Color>(get(name), name); }
+Color ParamSet::get_color(std::string_view name) const {
+  return typed<Color>(get(name), name);
+}
 
 std::string param_value_text(const ParamValue& value) {
   struct Visitor {
