@@ -46,7 +46,7 @@ using ParamValue = std::variant<bool, int64_t, double, std::string, Color>;
 /// One parameter, described as data so that the CLI, pipelines and `filters
 /// --json` list, parse and check it without knowing the filter.
 struct ParamSpec {
-  std::string name;  ///< machine name for command lines and pipelines: "tolerance"
+  std::string name; ///< machine name for command lines and pipelines: "tolerance"
   ParamType type = ParamType::Bool;
   std::string label; ///< for people: "Tolerance"
   std::string help;  ///< one sentence; says the unit
@@ -90,7 +90,7 @@ public:
   // exists with that type (a mismatch is a bug in the filter: std::logic_error).
   bool get_bool(std::string_view name) const;
   int64_t get_int(std::string_view name) const;
-  double get_float(std::string_view name) const; ///< Float and Percentage
+  double get_float(std::string_view name) const;              ///< Float and Percentage
   const std::string& get_string(std::string_view name) const; ///< Enum, String, FilePath
   Color get_color(std::string_view name) const;
 
@@ -184,15 +184,15 @@ typedef const aam_plugin_v1* (*aam_plugin_entry_fn)(void);
 
 /// Declares a plugin's entry point: AAM_DECLARE_PLUGIN("core", &weld_filter(), &normals_filter()).
 /// Arguments after the name are `const aam::Filter*` that live as long as the library.
-#define AAM_DECLARE_PLUGIN(plugin_name, ...)                                                             \
-  extern "C" __attribute__((visibility("default"))) const aam_plugin_v1* aam_plugin_entry(void) {        \
-    static const aam::Filter* const filters[] = {__VA_ARGS__};                                           \
-    static const aam_plugin_v1 plugin = {AAM_FILTER_ABI_VERSION,                                         \
-                                         AAMIO_VERSION_NUMBER,                                           \
-                                         aam::build_flags(),                                             \
-                                         static_cast<uint32_t>(sizeof(aam::Document)),                   \
-                                         plugin_name,                                                    \
-                                         sizeof(filters) / sizeof(filters[0]),                           \
-                                         filters};                                                       \
-    return &plugin;                                                                                      \
+#define AAM_DECLARE_PLUGIN(plugin_name, ...)                                                                 \
+  extern "C" __attribute__((visibility("default"))) const aam_plugin_v1* aam_plugin_entry(void) {            \
+    static const aam::Filter* const filters[] = {__VA_ARGS__};                                               \
+    static const aam_plugin_v1 plugin = {AAM_FILTER_ABI_VERSION,                                             \
+                                         AAMIO_VERSION_NUMBER,                                               \
+                                         aam::build_flags(),                                                 \
+                                         static_cast<uint32_t>(sizeof(aam::Document)),                       \
+                                         plugin_name,                                                        \
+                                         sizeof(filters) / sizeof(filters[0]),                               \
+                                         filters};                                                           \
+    return &plugin;                                                                                          \
   }
