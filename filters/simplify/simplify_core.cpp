@@ -1095,14 +1095,29 @@ bool Engine::pass(size_t target) {
         p[3 * f + 2] = t.z;
       }
     }
-    if (!check_collapse(c, p, sides)) {
+    // A merge whose best place is one of its ends is a move onto that end:
+    // that vertex then keeps its position, UVs and per-vertex data bit for
+    // bit (a merge recomputes the UVs and keeps v1's wedge).
+    Collapse cc = c;
+    if (c.mode == kMerge) {
+      bool at0 = true, at1 = true;
+      for (size_t f = 0; f < frames_; ++f) {
+        const P3 &a = pos(f, c.v0), &b = pos(f, c.v1);
+        const double* pf = p + 3 * f;
+        at0 = at0 && pf[0] == a.x && pf[1] == a.y && pf[2] == a.z;
+        at1 = at1 && pf[0] == b.x && pf[1] == b.y && pf[2] == b.z;
+      }
+      if (at1 || at0) cc.mode = kMove;
+      if (!at1 && at0) std::swap(cc.v0, cc.v1);
+    }
+    if (!check_collapse(cc, p, sides)) {
       ++edge_goal;
       continue;
     }
-    apply(c, p, sides);
-    result_error_ = std::max(result_error_, double(c.limit));
-    rank_max_ = std::max(rank_max_, double(c.error));
-    geometric_error_ = std::max(geometric_error_, geometric_error(c, p));
+    apply(cc, p, sides);
+    result_error_ = std::max(result_error_, double(cc.limit));
+    rank_max_ = std::max(rank_max_, double(cc.error));
+    geometric_error_ = std::max(geometric_error_, geometric_error(cc, p));
   }
   finish_pass();
   return removed_in_pass_ > 0;

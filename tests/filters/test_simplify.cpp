@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 #include <string>
 #include <tuple>
@@ -740,6 +741,117 @@ TEST(Simplify, MaxErrorMeansTheSameWhateverTheFrameCount) {
   EXPECT_EQ(four.triangle_count(), one.triangle_count());
   EXPECT_NEAR(r4.quadric_error, r1.quadric_error, 1e-6);
   EXPECT_LE(r4.quadric_error, options.max_error);
+}
+
+TEST(Simplify, AFullSceneOfTwoObjectsKeepsFourFramesInBoth) {
+  // Two grids, each moving differently over 4 frames, simplified in one
+  // scene call: both keep 4 frames of equal size and one topology.
+  Document doc;
+  doc.header = Header::MeshMultiframe;
+  doc.animation_mode = AnimationMode::Full;
+  doc.frame_count = 4;
+  doc.frame_labels = {0, 1, 2, 3};
+  for (int k = 0; k < 2; ++k) {
+    Object o = grid_object(12, 12, 1, 1, float(2 * k), 0);
+    o.id = k;
+    o.name = "Grid" + std::to_string(k);
+    for (int f = 1; f < 4; ++f) {
+      std::vector<Vec3> p = o.positions;
+      for (Vec3& v : p)
+        v.z = float(0.1 * f * std::sin(kPi * (v.x - 2 * k)) * (k == 0 ? 1.0 : std::cos(kPi * v.y)));
+      o.frame_positions.push_back(std::move(p));
+    }
+    doc.objects.push_back(std::move(o));
+  }
+  ASSERT_EQ(check_document(doc), "");
+  const SimplifyReport r = run(doc, with_ratio(0.25));
+  EXPECT_EQ(r.objects_simplified, 2u);
+  EXPECT_LE(doc.triangle_count(), r.target);
+  for (const Object& o : doc.objects) {
+    SCOPED_TRACE(o.name);
+    ASSERT_EQ(o.frame_positions.size(), 3u);
+    for (const std::vector<Vec3>& frame : o.frame_positions)
+      EXPECT_EQ(frame.size(), o.positions.size());
+    EXPECT_GE(o.triangle_count(), 2u);
+    EXPECT_LT(o.triangle_count(), 288u);
+    for (size_t f = 0; f < 4; ++f)
+      for (const Triangle& t : o.groups[0].triangles)
+        EXPECT_GT(face_normal(o, t, f).z, 0) << "frame " << f;
+  }
+}
+
+TEST(Simplify, CharacterObjectsAreSimplifiedOneByOneAndKeepTheirFrames) {
+  // A character's objects live in their own local frames: per object, each
+  // to its share, with pivots, transforms and parents untouched.
+  Document doc;
+  doc.header = Header::Character;
+  doc.animation_mode = AnimationMode::Keyframe;
+  for (int k = 0; k < 2; ++k) {
+    Object o = sphere_object(16, 9, 0.05, 0.0, {0, 0, 0}, uint32_t(k + 1));
+    o.id = k;
+    o.name = "Part" + std::to_string(k);
+    o.parent = k - 1;
+    o.pivot = std::array<float, 7>{float(k), 0, 0, 0, 0, 0, 1};
+    o.mirror = 0;
+    o.transform = std::array<float, 15>{1, 0, 0, 0, 1, 0, 0, 0, 1, float(3 * k), 0, 0, 1, 1, 1};
+    doc.objects.push_back(std::move(o));
+  }
+  ASSERT_EQ(check_document(doc), "");
+  const Document before = doc;
+  SimplifyOptions options = with_ratio(0.5);
+  options.scope = SimplifyScope::Scene; // asked for, but characters go per object
+  run(doc, options);
+  for (size_t k = 0; k < 2; ++k) {
+    const Object &o = doc.objects[k], &b = before.objects[k];
+    SCOPED_TRACE(o.name);
+    EXPECT_EQ(o.pivot, b.pivot);
+    EXPECT_EQ(o.transform, b.transform);
+    EXPECT_EQ(o.parent, b.parent);
+    // Each object its own half (both spheres are alike, but per object the
+    // split cannot drift from one to the other).
+    EXPECT_LE(o.triangle_count(), b.triangle_count() / 2);
+    EXPECT_GE(o.triangle_count() + 1, b.triangle_count() / 2);
+  }
+}
+
+TEST(Simplify, PerVertexColorsFollowTheirVertices) {
+  // C_List with one color per vertex, a function of the position: every
+  // output vertex that did not move keeps the color of its position, and
+  // every color is one of the input's.
+  // (jittered, so that no moved vertex lands exactly on another's position)
+  Object o = grid_object(10, 10);
+  for (size_t i = 0; i < o.positions.size(); ++i) {
+    Vec3& v = o.positions[i];
+    v.x += float(0.02 * (hash01(uint32_t(i), 1) - 0.5));
+    v.y += float(0.02 * (hash01(uint32_t(i), 2) - 0.5));
+    v.z = float(0.2 * v.x * v.x);
+  }
+  o.colors.emplace();
+  for (const Vec3& v : o.positions)
+    o.colors->push_back({v.x, v.y, 0.5f});
+  std::map<P, Color> color_at;
+  for (size_t i = 0; i < o.positions.size(); ++i)
+    color_at[key(o.positions[i])] = (*o.colors)[i];
+  Document doc = one_object_doc(o);
+  ASSERT_EQ(check_document(doc), "");
+  run(doc, with_ratio(0.3));
+  const Object& out = doc.objects[0];
+  ASSERT_TRUE(out.colors.has_value());
+  ASSERT_EQ(out.colors->size(), out.positions.size());
+  size_t unmoved = 0;
+  for (size_t i = 0; i < out.positions.size(); ++i) {
+    const Color& c = (*out.colors)[i];
+    bool known = false;
+    for (const auto& [p, col] : color_at)
+      known = known || (col.r == c.r && col.g == c.g && col.b == c.b);
+    EXPECT_TRUE(known) << "vertex " << i << " has a color no input vertex had";
+    auto at = color_at.find(key(out.positions[i]));
+    if (at == color_at.end()) continue;
+    ++unmoved;
+    EXPECT_EQ(at->second.r, c.r);
+    EXPECT_EQ(at->second.g, c.g);
+  }
+  EXPECT_GT(unmoved, 4u);
 }
 
 // ---- UV islands -------------------------------------------------------------------
