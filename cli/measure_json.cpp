@@ -7,18 +7,18 @@ namespace aam::cli {
 
 using Json = nlohmann::ordered_json;
 
-namespace {
-
-Json number(double v) {
+Json json_number(double v) {
   return std::isfinite(v) ? Json(v) : Json(nullptr);
 }
+
+namespace {
 
 Json directed_json(const measure::DirectedDistance& d) {
   Json j = distances_json(measure::SurfaceDistance::of(d));
   j["sample_count"] = d.sample_count;
-  j["mean_error_bound"] = number(d.mean_error_bound);
-  j["rms_error_bound"] = number(d.rms_error_bound);
-  j["sampled_max"] = number(d.sampled_max);
+  j["mean_error_bound"] = json_number(d.mean_error_bound);
+  j["rms_error_bound"] = json_number(d.rms_error_bound);
+  j["sampled_max"] = json_number(d.sampled_max);
   return j;
 }
 
@@ -27,12 +27,12 @@ Json stretch_json(const measure::UvStretch& s) {
   Json j;
   j["triangle_count"] = s.triangle_count;
   j["degenerate_uv_count"] = s.degenerate_uv_count;
-  j["surface_area"] = number(s.surface_area);
-  j["uv_area"] = number(s.uv_area);
-  j["l2"] = number(s.l2);
-  j["l2_normalized"] = number(s.l2_normalized);
-  j["l2_group_normalized"] = number(s.l2_group_normalized);
-  j["linf"] = number(s.linf);
+  j["surface_area"] = json_number(s.surface_area);
+  j["uv_area"] = json_number(s.uv_area);
+  j["l2"] = json_number(s.l2);
+  j["l2_normalized"] = json_number(s.l2_normalized);
+  j["l2_group_normalized"] = json_number(s.l2_group_normalized);
+  j["linf"] = json_number(s.linf);
   return j;
 }
 
@@ -40,9 +40,9 @@ Json stretch_json(const measure::UvStretch& s) {
 
 Json distances_json(const measure::Distances& d) {
   Json j;
-  j["hausdorff"] = number(d.hausdorff);
-  j["mean"] = number(d.mean);
-  j["rms"] = number(d.rms);
+  j["hausdorff"] = json_number(d.hausdorff);
+  j["mean"] = json_number(d.mean);
+  j["rms"] = json_number(d.rms);
   return j;
 }
 
@@ -74,8 +74,8 @@ Json uv_stretch_json(const std::array<measure::UvStretch, 2>& a, const std::arra
     // triangle UV-degenerate); then there is no change to give either.
     const bool both = sa.l2_normalized > 0 && sb.l2_normalized > 0;
     if (both)
-      j["change"] = {{"l2_normalized", number(sb.l2_normalized - sa.l2_normalized)},
-                     {"l2_group_normalized", number(sb.l2_group_normalized - sa.l2_group_normalized)}};
+      j["change"] = {{"l2_normalized", json_number(sb.l2_normalized - sa.l2_normalized)},
+                     {"l2_group_normalized", json_number(sb.l2_group_normalized - sa.l2_group_normalized)}};
     else
       j["change"] = nullptr;
     layers.push_back(j);

@@ -154,13 +154,9 @@ std::optional<double> simplify_error(const std::vector<host::StepRun>& steps) {
   return std::nullopt;
 }
 
-Json number(double v) {
-  return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
-
 Json compare_json(const measure::SurfaceDistance& d) {
   Json j;
-  j["diagonal"] = number(d.diagonal);
+  j["diagonal"] = json_number(d.diagonal);
   j["distance"] = distance_json(d);
   j["fraction"] = fraction_json(d);
   return j;
@@ -400,7 +396,7 @@ int run_session(const SessionRequest& request) {
         level["target_triangles"] = out.target;
         level["triangle_count"] = out.doc.triangle_count();
         std::optional<double> error = simplify_error(out.steps);
-        level["error"] = error ? number(*error) : Json(nullptr);
+        level["error"] = error ? json_number(*error) : Json(nullptr);
         Json level_steps = Json::array();
         for (const host::StepRun& s : out.steps)
           level_steps.push_back(host::step_run_json(s));

@@ -37,6 +37,7 @@
 #include "simplify.h"
 
 #include "common/hash.h"
+#include "common/layers.h"
 #include "common/merge.h"
 #include "common/remap.h"
 #include "core_filters.h"
@@ -70,16 +71,6 @@ struct ObjectWedges {
   std::vector<uint32_t> corner; ///< groups in order, triangles in order, 3 per triangle
   bool layer[2] = {false, false};
 };
-
-/// The layer each TI: stream of a group addresses.
-std::array<int, 2> stream_layers(const Document& doc, const Object& o, const Group& g) {
-  std::array<int, 2> layer = {-1, -1};
-  const int streams = g.tex_stream_count();
-  const Material* material = group_material(doc, o, g);
-  for (int s = 0; s < streams; ++s)
-    layer[static_cast<size_t>(s)] = texture_layer_of_stream(material, streams, s);
-  return layer;
-}
 
 ObjectWedges object_wedges(const Document& doc, const Object& o) {
   ObjectWedges w;
@@ -455,8 +446,11 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
   }
   for (const auto& [b, result] : runs)
     rebuild(doc, b, result, r);
+  std::vector<char> simplified(doc.objects.size(), 0);
+  for (uint32_t i : candidates)
+    simplified[i] = 1;
   for (size_t i = 0; i < doc.objects.size(); ++i)
-    if (std::find(candidates.begin(), candidates.end(), uint32_t(i)) == candidates.end()) {
+    if (!simplified[i]) {
       r.vertices_before += doc.objects[i].positions.size();
       r.vertices_after += doc.objects[i].positions.size();
       r.tex_coords_before += doc.objects[i].tex_coords.size();

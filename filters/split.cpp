@@ -41,6 +41,7 @@
 // alone are 47 MB). Cancelling stops between objects, never inside one.
 #include "split.h"
 
+#include "common/layers.h"
 #include "common/remap.h"
 #include "core_filters.h"
 
@@ -63,16 +64,6 @@ struct Record {
   std::array<uint32_t, 2> uv; ///< TV_List index of layer 0, layer 1
   uint32_t next;
 };
-
-/// The layer (0 or 1) each stream of `g` holds.
-std::array<int, 2> stream_layers(const Document& doc, const Object& o, const Group& g) {
-  const int streams = g.tex_stream_count();
-  const Material* material = group_material(doc, o, g);
-  std::array<int, 2> layer{-1, -1};
-  for (int s = 0; s < streams; ++s)
-    layer[static_cast<size_t>(s)] = texture_layer_of_stream(material, streams, s);
-  return layer;
-}
 
 bool has_normals(const Object& o) {
   if (o.normals.empty()) return false;
