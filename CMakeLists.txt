@@ -1,11 +1,15 @@
 cmake_minimum_required(VERSION 3.20)
 project(aamopt VERSION 0.1.0 LANGUAGES CXX)
 
-# Reads, repairs, optimizes and bakes XVR AAM meshes. Layout:
-#   libaamio/  document model, text/binary reader and writer, OpenMesh bridge
-#   filters/   filter plugins run by the aamopt host
-#   cli/       the aamopt command line (a thin layer over the libraries)
-#   measure/   surface distances and UV stretch (CGAL), for compare, tests, benchmarks
+# Reads, repairs, optimizes and bakes XVR AAM meshes. The layers
+# (docs/architecture.md), each using only those before it:
+#   libaamio/  document model, text/binary reader and writer, document queries,
+#              file I/O; interop/: OpenMesh bridge, OBJ/PLY/OFF/STL
+#   host/      the filter contract (aamio::filter), registry, plugins,
+#              pipelines, runs, plans (LOD chains), reports
+#   filters/   the core filters and the core plugin
+#   measure/   surface distances and UV stretch (CGAL), beside the layers
+#   cli/       the aamopt command line, a client of the host
 #   tests/ bench/ fuzz/   GoogleTest suites, benchmarks, libFuzzer target
 
 set(CMAKE_CXX_STANDARD 17)
@@ -49,10 +53,23 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(libaamio)
+add_subdirectory(host)
 add_subdirectory(filters)
 add_subdirectory(cli)
 # measure/ finds CGAL, which must come after every other find_package.
 add_subdirectory(measure)
+
+# find_package(aamio) after `cmake --install`: aamio::aamio, aamio::interop,
+# aamio::filter (what a plugin links).
+include(CMakePackageConfigHelpers)
+install(EXPORT aamioTargets NAMESPACE aamio:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aamio)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/aamioConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/aamioConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aamio)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/aamioConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/aamioConfig.cmake ${PROJECT_BINARY_DIR}/aamioConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aamio)
 
 enable_testing() # also for the fuzz replay test in fuzz/
 if(AAM_BUILD_TESTS)

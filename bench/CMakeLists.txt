@@ -22,6 +22,6 @@ target_include_directories(bench_filters PRIVATE ${PROJECT_SOURCE_DIR}/cli) # he
 # the Python peers' outputs (bench/simplify_peers.sh) measured by aam_measure;
 # broken UV seams on a generated mesh with two UV layers (see bench/README.md).
 add_executable(bench_simplify bench_simplify.cpp uv_seams.cpp)
-target_link_libraries(bench_simplify PRIVATE aam_filters aam_measure aamio_openmesh aam_testsupport
+target_link_libraries(bench_simplify PRIVATE aam_filters aam_measure aamio_interop aam_testsupport
   meshoptimizer::meshoptimizer aam_warnings)
 target_include_directories(bench_simplify PRIVATE ${PROJECT_SOURCE_DIR}/cli) # heap_tuning.h

@@ -1,5 +1,28 @@
-# aamopt: the command line, a thin layer over libaamio. main.cpp holds the
-# subcommand table; one cmd_<name>.cpp per subcommand; the rest is shared.
+# aamopt: the command line, a client of the host (filters run through it,
+# loaded from plugins), libaamio and its interop, and measure/. main.cpp holds
+# the subcommand table; one cmd_<name>.cpp per subcommand; the rest, the
+# support the commands share, is the aam_cli library (the tests link it too).
+#
+# Layering is a build fact here: no target below links aam_filters or has the
+# filters' include directory; aam_filter_names gives the core filters' ids
+# and the parameter names the commands set, nothing else (see
+# docs/architecture.md; tests/test_layers checks the includes too).
+add_library(aam_cli STATIC
+  session.cpp
+  progress_bar.cpp
+  filter_text.cpp
+  plugins.cpp
+  input.cpp
+  info_json.cpp
+  measure_json.cpp
+  messages.cpp
+  output.cpp
+  text.cpp
+)
+target_include_directories(aam_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aam_cli PUBLIC aamio aamio_interop aam_host aam_measure aam_filter_names CLI11::CLI11
+  fmt::fmt nlohmann_json::nlohmann_json PRIVATE aam_warnings)
+
 add_executable(aamopt
   main.cpp
   cmd_info.cpp
@@ -10,23 +33,8 @@ add_executable(aamopt
   cmd_run.cpp
   cmd_filters.cpp
   cmd_help.cpp
-  filter_text.cpp
-  plugins.cpp
-  session.cpp
-  formats.cpp
-  input.cpp
-  lod_chain.cpp
-  messages.cpp
-  measure_json.cpp
-  mesh_io.cpp
-  output.cpp
-  summary.cpp
 )
-# aam_filters (static): only for `convert`'s OBJ/PLY normals, which call the
-# normals and split functions directly (the linker takes just those objects);
-# filters are still run only through plugins.
-target_link_libraries(aamopt PRIVATE aamio aamio_openmesh aam_filter_host aam_filters aam_measure CLI11::CLI11 fmt::fmt
-  nlohmann_json::nlohmann_json aam_warnings)
+target_link_libraries(aamopt PRIVATE aam_cli aam_warnings)
 target_compile_definitions(aamopt PRIVATE AAMOPT_VERSION="${PROJECT_VERSION}")
 # Built into the build root (CMAKE_RUNTIME_OUTPUT_DIRECTORY), next to the
 # filter plugins it loads.

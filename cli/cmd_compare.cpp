@@ -5,12 +5,13 @@
 // prints and maps outcomes to exit codes.
 #include "command.h"
 #include "exit_codes.h"
-#include "formats.h"
 #include "input.h"
 #include "measure_json.h"
-#include "mesh_io.h"
 #include "messages.h"
-#include "summary.h"
+#include "text.h"
+
+#include <aam/host/json_values.h>
+#include <aam/mesh_files.h>
 
 #include "surface_distance.h"
 #include "uv_stretch.h"
@@ -53,7 +54,7 @@ Input read_input(const std::string& path) {
   std::error_code ec;
   Status s = std::filesystem::is_directory(path, ec)
                  ? Status::io(path + ": is a directory")
-                 : read_mesh_document(path, in.format, std::filesystem::path(path).stem().string(), &doc);
+                 : read_mesh_file(path, in.format, std::filesystem::path(path).stem().string(), &doc);
   if (!s.ok()) {
     print_status_error(path, s);
     in.exit_code = s.code == Status::Code::IoError ? kExitIoError : kExitInvalidInput;
@@ -61,21 +62,6 @@ Input read_input(const std::string& path) {
   }
   in.doc = std::move(doc);
   return in;
-}
-
-const char* format_key(Format f) {
-  switch (f) {
-  case Format::Aam: return "aam";
-  case Format::Obj: return "obj";
-  case Format::Ply: return "ply";
-  case Format::Off: return "off";
-  case Format::Stl: return "stl";
-  }
-  return "aam";
-}
-
-std::string plural(size_t n, const char* one, const char* many) {
-  return fmt::format("{} {}", n, n == 1 ? one : many);
 }
 
 nlohmann::ordered_json side_json(const std::string& path, const Input& in, const measure::SurfaceStats& s) {
@@ -91,7 +77,7 @@ nlohmann::ordered_json side_json(const std::string& path, const Input& in, const
     j["bounding_box"] = nullptr;
   } else {
     auto vec = [](const Vec3& v) {
-      return nlohmann::ordered_json::array({json_float(v.x), json_float(v.y), json_float(v.z)});
+      return nlohmann::ordered_json::array({host::json_float(v.x), host::json_float(v.y), host::json_float(v.z)});
     };
     j["bounding_box"] = {{"min", vec(s.box_min)}, {"max", vec(s.box_max)}};
   }
@@ -99,21 +85,22 @@ nlohmann::ordered_json side_json(const std::string& path, const Input& in, const
   return j;
 }
 
+/// `diagonal` is printed when > 0 (side A: the unit of the fractions).
 void print_side(const char* label, const std::string& path, const Input& in, const measure::SurfaceStats& s,
-                bool with_diagonal) {
+                double diagonal) {
   std::string degenerate =
       s.degenerate_count ? fmt::format(" ({} without area, left out)", s.degenerate_count) : "";
   fmt::print("{}: {} ({}): {}, {}, {}{}, area {:.6g}{}\n", label, path, format_name(in.format),
              plural(in.doc->objects.size(), "object", "objects"),
              plural(in.doc->vertex_count(), "vertex", "vertices"),
              plural(s.triangle_count, "triangle", "triangles"), degenerate, s.area,
-             with_diagonal ? fmt::format(", bounding-box diagonal {:.6g}", s.diagonal) : "");
+             diagonal > 0 ? fmt::format(", bounding-box diagonal {:.6g}", diagonal) : "");
 }
 
 void print_human(const CompareOptions& o, const Input& a, const Input& b, const measure::SurfaceDistance& d,
                  const std::array<measure::UvStretch, 2>& sa, const std::array<measure::UvStretch, 2>& sb) {
-  print_side("A", o.a, a, d.a, true);
-  print_side("B", o.b, b, d.b, false);
+  print_side("A", o.a, a, d.a, d.diagonal);
+  print_side("B", o.b, b, d.b, 0);
   const measure::Distances f = d.fraction(d.symmetric);
   fmt::print("{:<12}{:<14}{:<18}{:<14}{}\n", "distance", "symmetric", "of A's diagonal", "A -> B", "B -> A");
   auto row = [&](const char* name, double sym, double frac, double ab, double ba) {
@@ -155,6 +142,7 @@ int run_compare(const CompareOptions& o) {
   measure::DistanceOptions options;
   options.samples = o.samples;
   options.hausdorff_error = o.hausdorff_error;
+  options.diagonal = document_diagonal(*a.doc);
   measure::DistanceResult r = measure::surface_distance(measure::soup_from_document(*a.doc),
                                                         measure::soup_from_document(*b.doc), options);
   if (!r.status.ok()) {

@@ -1,13 +1,18 @@
 // `aamopt convert IN OUT`: AAM to AAM (re-encode), and AAM to and from OBJ,
-// PLY, OFF and STL through OpenMesh; OBJ and PLY get render normals from the
-// smoothing groups (the normals filter's function) unless --no-normals.
+// PLY, OFF and STL (aamio::interop); OBJ and PLY get render normals from the
+// smoothing groups, computed by the normals filter run through the host,
+// unless --no-normals.
 #include "command.h"
 #include "exit_codes.h"
-#include "formats.h"
 #include "input.h"
-#include "mesh_io.h"
 #include "messages.h"
 #include "output.h"
+#include "plugins.h"
+#include "text.h"
+
+#include <aam/core_filter_names.h>
+#include <aam/host/run.h>
+#include <aam/mesh_files.h>
 
 #include <fmt/format.h>
 
@@ -37,15 +42,70 @@ int usage(std::string_view message) {
   return kExitUsage;
 }
 
-std::string plural(size_t n, const char* one, const char* many) {
-  return fmt::format("{} {}", n, n == 1 ? one : many);
+/// What `convert --help` says each format keeps and loses.
+const char* formats_help() {
+  return "Formats, by extension (any case):\n"
+         "  .aam  AAM, text or binary: everything is kept (materials, both UV layers,\n"
+         "        smoothing groups, groups, objects, frames, tracks, unknown lines).\n"
+         "  .obj  Wavefront OBJ: frame-0 positions as stored (no TM applied), triangles,\n"
+         "        UV layer 0 as `vt` (`f v/vt`, one `vt` per distinct UV) and the normals\n"
+         "        the smoothing groups give, as `vn` (unless --no-normals).\n"
+         "        Lost: materials, UV layer 1 (lighting map), the smoothing masks, groups\n"
+         "        and objects (all objects become one mesh), frames 1.., tracks, names.\n"
+         "  .ply  PLY, ASCII or --binary: positions, triangles and per-vertex normals\n"
+         "        (vertices split where the smoothing groups give a corner another\n"
+         "        normal; unless --no-normals). Lost: UV layer 0 too, and all OBJ loses.\n"
+         "  .off  OFF: positions and triangles. Lost: as PLY.\n"
+         "  .stl  STL, ASCII or --binary: triangles only (corners stored per triangle and\n"
+         "        merged by position when read back). Lost: as PLY.\n"
+         "  Floats are written with 9 significant digits: every value reads back exactly.\n"
+         "  Reading OBJ/PLY/OFF/STL gives one object named after the file, no material\n"
+         "  (MatID -1), one group (id 0), smoothing mask 0; polygons are triangulated;\n"
+         "  PLY triangle strips (`tristrips`) are decoded; OBJ `vt` and PLY/OFF vertex\n"
+         "  UVs become UV layer 0; normals, colors, `g`, `s` and `usemtl` are ignored.\n"
+         "  A file with no faces is invalid input.\n";
 }
 
-std::string join(const std::vector<std::string>& parts) {
-  std::string s;
-  for (size_t i = 0; i < parts.size(); ++i)
-    s += (i ? ", " : "") + parts[i];
-  return s;
+/// The render normals for OBJ and PLY: `doc` through the normals filter
+/// (unless every group has them already) and, for PLY, which stores one
+/// normal per vertex, the split filter by position and normal only. Both run
+/// through the host, from the core plugin. Returns an ExitCode; prints why on
+/// failure.
+int add_render_normals(Document& doc, Format format) {
+  bool have = true;
+  for (const Object& o : doc.objects)
+    for (const Group& g : o.groups)
+      have = have && (g.triangles.empty() || g.normal_indices.size() == g.triangles.size());
+  std::vector<std::string_view> ids;
+  if (!have) ids.push_back(core_filters::kNormals);
+  if (format == Format::Ply) ids.push_back(core_filters::kSplit);
+  if (ids.empty()) return kExitOk;
+
+  const LoadedFilters& loaded = loaded_filters();
+  std::vector<host::Step> steps;
+  for (std::string_view id : ids) {
+    const host::RegisteredFilter* f = loaded.registry.find(id);
+    if (!f)
+      return usage(fmt::format("{} output gets normals from the {} filter, which is not loaded (searched: {}); "
+                               "give --no-normals to write it without",
+                               format_name(format), id, searched_directories(loaded)));
+    steps.push_back(host::default_step(*f));
+  }
+  if (format == Format::Ply) {
+    host::Step& split = steps.back();
+    if (std::string problem = split.params.set(split.info(), core_filters::split::kUv, false); !problem.empty())
+      return usage(problem);
+    // note: split leaves SKIN: Y objects alone (their weight lines could
+    // not follow new vertices); PLY exports no weights, so drop them.
+    for (Object& o : doc.objects)
+      o.skin = Skin{};
+  }
+  const host::RunResult run = host::run_steps(doc, steps);
+  if (!run.status.ok()) {
+    print_error("convert", run.status.message);
+    return run.status.code == Status::Code::Cancelled ? kExitCancelled : kExitInvalidInput;
+  }
+  return kExitOk;
 }
 
 int run_convert(ConvertOptions o) {
@@ -89,7 +149,7 @@ int run_convert(ConvertOptions o) {
     doc = std::move(*in.document);
   } else {
     std::string name = std::filesystem::path(o.in).stem().string();
-    if (Status s = read_mesh_document(o.in, *in_format, name, &doc); !s.ok()) {
+    if (Status s = read_mesh_file(o.in, *in_format, name, &doc); !s.ok()) {
       print_status_error(o.in, s);
       return s.code == Status::Code::IoError ? kExitIoError : kExitInvalidInput;
     }
@@ -112,11 +172,20 @@ int run_convert(ConvertOptions o) {
     }
     encoding = o.binary ? "binary" : fmt::format("text, {}", o.eol);
   } else {
-    if (Status s = write_mesh_document(doc, o.out, *out_format, o.binary, !o.no_normals); !s.ok()) {
-      print_status_error(o.out, s);
-      return kExitIoError;
+    MeshWriteOptions write;
+    write.binary = o.binary;
+    write.normals = !o.no_normals && format_has_normals(*out_format);
+    const std::vector<std::string> lost = conversion_losses(doc, *out_format);
+    // note: the normals go to a copy: the summary line counts what was read.
+    std::optional<Document> lit;
+    if (write.normals) {
+      lit = doc;
+      if (int code = add_render_normals(*lit, *out_format); code != kExitOk) return code;
     }
-    std::vector<std::string> lost = conversion_losses(doc, *out_format);
+    if (Status s = write_mesh_file(lit ? *lit : doc, o.out, *out_format, write); !s.ok()) {
+      print_status_error(o.out, s);
+      return s.code == Status::Code::IoError ? kExitIoError : kExitInvalidInput;
+    }
     if (!lost.empty() && !o.quiet)
       print_note(o.out, fmt::format("{} does not keep: {}", format_name(*out_format), join(lost)));
     encoding = format_has_binary(*out_format) ? (o.binary ? "binary" : "ASCII") : "ASCII";

@@ -5,7 +5,7 @@
 #include "filter_text.h"
 #include "plugins.h"
 
-#include "host/filter_json.h"
+#include <aam/host/filter_json.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -18,11 +18,16 @@ namespace {
 
 struct FiltersOptions {
   bool json = false;
+  bool markdown = false;
 };
 
 int run_filters(const FiltersOptions& options) {
   const LoadedFilters& loaded = loaded_filters();
   const host::FilterRegistry& registry = loaded.registry;
+  if (options.markdown) {
+    fmt::print("{}", filters_markdown(registry));
+    return kExitOk;
+  }
   if (options.json) {
     nlohmann::ordered_json j;
     j["schema"] = "aamopt-filters/1";
@@ -59,7 +64,11 @@ int run_filters(const FiltersOptions& options) {
 Command register_filters(CLI::App& parent) {
   auto options = std::make_shared<FiltersOptions>();
   CLI::App* app = parent.add_subcommand("filters", "List the loaded filters with their parameters.");
-  app->add_flag("--json", options->json, "Print the list as JSON (schema aamopt-filters/1, see docs/cli.md)");
+  CLI::Option* json =
+      app->add_flag("--json", options->json, "Print the list as JSON (schema aamopt-filters/1, see docs/cli.md)");
+  app->add_flag("--markdown", options->markdown,
+                "Print the filters as Markdown, parameters and outputs in tables (docs/filters.md is this)")
+      ->excludes(json);
   app->footer("Plugins (aamopt_filter_*.so) are loaded from the directory of the aamopt binary, then\n"
               "../lib/aamopt beside it (installed layout), then each directory of $AAMOPT_PLUGIN_PATH\n"
               "(colon-separated); files in name order within a directory. Of two filters with the same id\n"

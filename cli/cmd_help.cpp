@@ -6,8 +6,8 @@
 #include "plugins.h"
 #include "session.h"
 
-#include "host/filter_json.h"
-#include "host/pipeline.h"
+#include <aam/host/filter_json.h>
+#include <aam/host/pipeline.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

@@ -2,8 +2,9 @@
 #include "command.h"
 #include "exit_codes.h"
 #include "input.h"
+#include "info_json.h"
 #include "messages.h"
-#include "summary.h"
+#include "text.h"
 
 #include <fmt/format.h>
 
@@ -18,10 +19,6 @@ struct InfoOptions {
   bool json = false;
 };
 
-std::string plural(size_t n, const char* one, const char* many) {
-  return fmt::format("{} {}", n, n == 1 ? one : many);
-}
-
 std::string box_text(const Box& box) {
   if (box.empty) return "empty";
   return fmt::format("({}, {}, {}) .. ({}, {}, {})", box.min.x, box.min.y, box.min.z, box.max.x, box.max.y,
@@ -30,7 +27,7 @@ std::string box_text(const Box& box) {
 
 class HumanReport {
 public:
-  HumanReport(const Document& doc, const std::vector<TextureRef>& textures)
+  HumanReport(const Document& doc, const std::vector<CheckedTexture>& textures)
       : doc_(doc), textures_(textures) {}
 
   void print(const std::string& path) {
@@ -47,17 +44,13 @@ public:
       material(m, fmt::format("Mat# {}", m.id), 4);
     fmt::print("  objects:    {}\n", doc_.objects.size());
     Box total;
-    size_t vertices = 0, tex_vertices = 0, triangles = 0;
     for (const Object& o : doc_.objects) {
       object(o);
       total.add(object_box(o));
-      vertices += o.positions.size();
-      tex_vertices += o.tex_coords.size();
-      triangles += o.triangle_count();
     }
-    fmt::print("  total:      {}, {}, {}\n", plural(vertices, "vertex", "vertices"),
-               plural(tex_vertices, "texture vertex", "texture vertices"),
-               plural(triangles, "triangle", "triangles"));
+    fmt::print("  total:      {}, {}, {}\n", plural(doc_.vertex_count(), "vertex", "vertices"),
+               plural(texture_vertex_count(doc_), "texture vertex", "texture vertices"),
+               plural(doc_.triangle_count(), "triangle", "triangles"));
     fmt::print("  bbox:       {}\n", box_text(total));
   }
 
@@ -89,11 +82,11 @@ private:
                plural(o.triangle_count(), "triangle", "triangles"),
                plural(o.groups.size(), "group", "groups"));
     for (const Group& g : o.groups) {
-      const Material* gm = group_material(doc_, o, g);
-      int streams = g.tex_stream_count();
+      const int streams = g.tex_stream_count();
+      const std::array<int, 2> stream_layer = stream_layers(doc_, o, g);
       std::string layers;
       for (int s = 0; s < streams; ++s)
-        layers += fmt::format("{}{}", s ? ", " : "", texture_layer_of_stream(gm, streams, s));
+        layers += fmt::format("{}{}", s ? ", " : "", stream_layer[static_cast<size_t>(s)]);
       fmt::print("      group {}: {}, {}{}\n", g.id, plural(g.triangles.size(), "triangle", "triangles"),
                  plural(static_cast<size_t>(streams), "UV stream", "UV streams"),
                  streams ? " (layer " + layers + ")" : "");
@@ -105,7 +98,7 @@ private:
   }
 
   const Document& doc_;
-  const std::vector<TextureRef>& textures_;
+  const std::vector<CheckedTexture>& textures_;
   size_t next_ = 0;
 };
 
@@ -116,14 +109,14 @@ int run_info(const InfoOptions& options) {
     return in.exit_code;
   }
   const Document& doc = *in.document;
-  std::vector<TextureRef> textures = texture_references(doc, in.bytes, in.path);
+  const std::vector<CheckedTexture> textures = check_textures(doc, in.path);
   if (options.json) {
     fmt::print("{}\n", info_json(doc, textures, in.diagnostics).dump(2));
     return kExitOk;
   }
   HumanReport(doc, textures).print(in.path);
   std::vector<Diagnostic> messages = in.diagnostics;
-  for (const TextureRef& t : textures)
+  for (const CheckedTexture& t : textures)
     if (!t.exists) messages.push_back(missing_texture_note(in.path, t));
   if (!messages.empty()) {
     fmt::print("  diagnostics:\n");

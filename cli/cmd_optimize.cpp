@@ -2,11 +2,12 @@
 // core filters in their fixed sensible order, then any --filter steps.
 #include "command.h"
 #include "exit_codes.h"
-#include "lod_chain.h"
 #include "plugins.h"
 #include "session.h"
 
-#include "host/pipeline.h"
+#include <aam/core_filter_names.h>
+#include <aam/host/pipeline.h>
+#include <aam/host/plan.h>
 
 #include <fmt/format.h>
 
@@ -16,9 +17,6 @@ namespace aam::cli {
 
 namespace {
 
-/// The weld filter's parameter that --weld=TOL sets (a percentage of the
-/// bounding-box diagonal; see `aamopt help weld`).
-constexpr const char* kWeldTolerance = "tolerance";
 /// What CLI11 stores for `--weld` without a value: use the weld filter's
 /// own default tolerance.
 constexpr const char* kWeldDefault = "true";
@@ -35,22 +33,44 @@ struct OptimizeOptions {
   bool compare = false;
 };
 
+/// The LOD chain of `--simplify RATIOS [--simplify-params PARAMS]`: the
+/// simplify filter with PARAMS (`key=value,...`, as --filter takes them;
+/// ratio and target_triangles are set per level) and `finish` after it.
+/// Returns "" or the problem, naming the option.
+std::string lod_chain(const std::string& ratios, const std::string& params, const host::FilterRegistry& registry,
+                      std::vector<host::Step> finish, host::LodChain* chain) {
+  std::string problem;
+  std::optional<std::vector<double>> parsed = host::parse_lod_ratios(ratios, &problem);
+  if (!parsed) return "--simplify " + ratios + ": " + problem;
+  const std::string flag = params.empty() ? "--simplify" : "--simplify-params " + params;
+  const std::string id(core_filters::kSimplify);
+  std::vector<std::string> given;
+  std::optional<host::Step> step =
+      host::parse_step(params.empty() ? id : id + ":" + params, registry, &problem, &given);
+  if (!step) return flag + ": " + problem;
+  if (problem = host::check_reducer(*step, given); !problem.empty()) return flag + ": " + problem;
+  *chain = host::LodChain{std::move(*parsed), std::move(*step), std::move(finish)};
+  return {};
+}
+
 int run_optimize(const OptimizeOptions& o) {
   const char* cmd = "optimize";
   const LoadedFilters& loaded = loaded_filters();
-  auto step_of = [&](const std::string& text, const std::string& flag, std::vector<host::Step>& steps) {
+  auto searched = [&](std::string_view id) {
+    return loaded.registry.find(id) ? std::string()
+                                    : fmt::format(" (searched: {})", searched_directories(loaded));
+  };
+  auto step_of = [&](std::string_view text, const std::string& flag, std::vector<host::Step>& steps) {
     std::string error;
     std::optional<host::Step> step = host::parse_step(text, loaded.registry, &error);
     if (!step) {
-      usage_error(cmd, fmt::format("{}: {}{}", flag, error,
-                                   loaded.registry.find(text.substr(0, text.find(':')))
-                                       ? ""
-                                       : fmt::format(" (searched: {})", searched_directories(loaded))));
+      usage_error(cmd, fmt::format("{}: {}{}", flag, error, searched(text.substr(0, text.find(':')))));
       return false;
     }
     steps.push_back(std::move(*step));
     return true;
   };
+  namespace core = core_filters;
 
   // The fixed order: cleanup first (fewer materials and groups for the rest
   // to walk), weld before simplify (collapses see welded vertices) and
@@ -63,47 +83,45 @@ int run_optimize(const OptimizeOptions& o) {
   std::vector<host::Step> before, after;
   if (!any) {
     // The default recipe; --simplify goes into it after weld.
-    if (!step_of("cleanup", "the default recipe", before) || !step_of("weld", "the default recipe", before) ||
-        !step_of("reorder", "the default recipe", after))
+    if (!step_of(core::kCleanup, "the default recipe", before) || !step_of(core::kWeld, "the default recipe", before) ||
+        !step_of(core::kReorder, "the default recipe", after))
       return kExitUsage;
   } else {
-    if (o.cleanup && !step_of("cleanup", "--cleanup", before)) return kExitUsage;
+    if (o.cleanup && !step_of(core::kCleanup, "--cleanup", before)) return kExitUsage;
     if (o.weld_given) {
-      if (!step_of("weld", "--weld", before)) return kExitUsage;
+      if (!step_of(core::kWeld, "--weld", before)) return kExitUsage;
       if (o.weld != kWeldDefault) {
         host::Step& weld = before.back();
-        if (std::string problem = weld.params.set_text(weld.info(), kWeldTolerance, o.weld); !problem.empty())
+        if (std::string problem = weld.params.set_text(weld.info(), core::weld::kTolerance, o.weld);
+            !problem.empty())
           return usage_error(cmd, "--weld=" + o.weld + ": " + problem);
       }
     }
-    if (o.normals && !step_of("normals", "--normals", after)) return kExitUsage;
-    if (o.split && !step_of("split", "--split", after)) return kExitUsage;
-    if (o.compact && !step_of("compact", "--compact", after)) return kExitUsage;
-    if (o.reorder && !step_of("reorder", "--reorder", after)) return kExitUsage;
+    if (o.normals && !step_of(core::kNormals, "--normals", after)) return kExitUsage;
+    if (o.split && !step_of(core::kSplit, "--split", after)) return kExitUsage;
+    if (o.compact && !step_of(core::kCompact, "--compact", after)) return kExitUsage;
+    if (o.reorder && !step_of(core::kReorder, "--reorder", after)) return kExitUsage;
   }
   for (const std::string& f : o.filters)
     if (!step_of(f, "--filter " + f, after)) return kExitUsage;
 
-  std::optional<LodRequest> lod;
+  SessionRequest request;
   if (!o.simplify.empty()) {
-    std::string error;
-    lod = make_lod_request(o.simplify, o.simplify_params, loaded.registry, std::move(after), &error);
-    if (!lod)
-      return usage_error(cmd, error + (loaded.registry.find(kSimplifyFilter)
-                                           ? ""
-                                           : fmt::format(" (searched: {})", searched_directories(loaded))));
+    host::LodChain chain;
+    if (std::string problem = lod_chain(o.simplify, o.simplify_params, loaded.registry, std::move(after), &chain);
+        !problem.empty())
+      return usage_error(cmd, problem + searched(core::kSimplify));
+    request.plan.lod = std::move(chain);
     after.clear();
   } else if (!o.simplify_params.empty()) {
     return usage_error(cmd, "--simplify-params needs --simplify");
   }
-  before.insert(before.end(), after.begin(), after.end());
+  before.insert(before.end(), std::make_move_iterator(after.begin()), std::make_move_iterator(after.end()));
 
-  SessionRequest request;
   request.command = cmd;
   request.in = o.in;
   request.flags = o.output;
-  request.steps = std::move(before);
-  request.lod = std::move(lod);
+  request.plan.steps = std::move(before);
   request.compare = o.compare;
   return run_session(request);
 }

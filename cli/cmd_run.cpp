@@ -6,7 +6,7 @@
 #include "plugins.h"
 #include "session.h"
 
-#include "host/pipeline.h"
+#include <aam/host/pipeline.h>
 
 #include <aam/aamio.h>
 
@@ -53,8 +53,8 @@ int run_run(const RunOptions& o) {
   request.command = "run";
   request.in = o.in;
   request.flags = o.output;
-  request.steps = std::move(pipeline->steps);
   request.output = pipeline->output;
+  request.plan = std::move(static_cast<host::Plan&>(*pipeline));
   request.pipeline = o.pipeline;
   return run_session(request);
 }
@@ -75,6 +75,9 @@ Command register_run(CLI::App& parent) {
                   "   \"steps\": [{\"filter\": \"weld\", \"params\": {\"tolerance\": 0.01}},\n"
                   "             {\"filter\": \"reorder\"}],\n"
                   "   \"output\": {\"encoding\": \"binary\"}}\n"
+                  "and an LOD chain: \"lod\": {\"ratios\": [0.5, 0.25], \"reduce\": {\"filter\": \"simplify\"},\n"
+                  "\"finish\": [{\"filter\": \"normals\"}]} writes OUT_lod0.aam, OUT_lod1.aam (as optimize\n"
+                  "--simplify does; one ratio writes OUT).\n"
                   "It is checked whole before IN is read; a pipeline that is not valid (bad JSON, an\n"
                   "unknown key, filter or parameter, a value of the wrong type or out of range) is a\n"
                   "usage error (exit 2): it would fail every asset alike. --binary, --text, --eol and\n"

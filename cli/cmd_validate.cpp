@@ -26,7 +26,7 @@ int run_validate(const ValidateOptions& options) {
     LoadedAam in = load_aam(file, options.strict);
     std::vector<Diagnostic> messages = in.diagnostics;
     if (in.document)
-      for (const TextureRef& t : texture_references(*in.document, in.bytes, in.path))
+      for (const CheckedTexture& t : check_textures(*in.document, in.path))
         if (!t.exists) messages.push_back(missing_texture_note(in.path, t));
     for (const Diagnostic& d : messages) {
       warnings += d.severity == Severity::Warning;

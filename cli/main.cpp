@@ -3,9 +3,9 @@
 #include "command.h"
 #include "exit_codes.h"
 #include "heap_tuning.h"
-#include "mesh_io.h"
 
 #include <aam/aamio.h>
+#include <aam/mesh_files.h>
 
 #include <fmt/format.h>
 
@@ -27,7 +27,7 @@ constexpr aam::cli::RegisterCommand kCommands[] = {
 int main(int argc, char** argv) {
   using namespace aam::cli;
   tune_heap();
-  silence_openmesh();
+  aam::silence_openmesh();
 
   CLI::App app{"aamopt: read, check, convert and optimize XVR AAM meshes (text and binary).", "aamopt"};
   app.set_version_flag("--version",

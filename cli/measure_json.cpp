@@ -1,15 +1,12 @@
 // The JSON pieces of `compare --json` (see measure_json.h).
 #include "measure_json.h"
 
-#include <cmath>
+#include <aam/host/json_values.h>
 
 namespace aam::cli {
 
 using Json = nlohmann::ordered_json;
-
-Json json_number(double v) {
-  return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
+using host::json_number;
 
 namespace {
 

@@ -16,9 +16,6 @@ namespace aam::cli {
 /// Adding keys keeps the version; renaming, removing or retyping one bumps it.
 inline constexpr const char* kCompareSchema = "aamopt-compare/1";
 
-/// A number, or null when it is not finite (JSON has no NaN or infinity).
-nlohmann::ordered_json json_number(double v);
-
 /// {"hausdorff", "mean", "rms"} (numbers; null when not finite).
 nlohmann::ordered_json distances_json(const measure::Distances& d);
 

@@ -1,11 +1,12 @@
 // The filters aamopt can run: the plugins found next to the binary, in the
-// installed plugin directory and in $AAMOPT_PLUGIN_PATH (host/plugin_loader.h).
-// Only the commands that run or list filters load them, so `info`,
-// `validate` and `convert` never depend on a plugin's health.
+// installed plugin directory and in $AAMOPT_PLUGIN_PATH (aam/host/plugin_loader.h).
+// Only the commands that run or list filters load them (and `convert` when
+// it writes OBJ or PLY normals), so `info`, `validate` and the other
+// conversions never depend on a plugin's health.
 #pragma once
 
-#include "host/filter_registry.h"
-#include "host/plugin_loader.h"
+#include <aam/host/filter_registry.h>
+#include <aam/host/plugin_loader.h>
 
 #include <vector>
 

@@ -1,18 +1,15 @@
 // A filter session, shared by `optimize` and `run` (glTF-Transform's
-// Session): check the command line, read IN, run the steps through the
-// host, write OUT atomically, print one summary line per step and write the
-// report. The commands only decide which steps run.
+// Session): check the command line, read IN, run the plan through the host
+// (steps, and an LOD chain when there is one), measure when asked, write
+// every output atomically, print one summary line per step and write the
+// report. The commands only decide what the plan is.
 #pragma once
 
-#include "lod_chain.h"
-
-#include "host/pipeline.h"
+#include <aam/host/pipeline.h>
 
 #include <CLI/CLI.hpp>
 
-#include <optional>
 #include <string>
-#include <vector>
 
 namespace aam::cli {
 
@@ -49,13 +46,11 @@ struct SessionRequest {
   std::string command; ///< "optimize" or "run", for messages and the report
   std::string in;
   OutputFlags flags;
-  /// Every step without `lod`; with it, the steps before the chain.
-  std::vector<host::Step> steps;
+  /// The steps, and the LOD chain: with several ratios it writes the files
+  /// host::lod_file(OUT, level); with one, OUT itself.
+  host::Plan plan;
   host::OutputSettings output; ///< a pipeline's "output" (command-line flags win)
   std::string pipeline;        ///< the pipeline file, "" for optimize
-  /// `optimize --simplify R,...`: one ratio writes OUT, several a chain of
-  /// files named by lod_file(OUT, level).
-  std::optional<LodRequest> lod;
   /// `--compare`: measure each written file against IN (aam_measure) and
   /// report the distances.
   bool compare = false;

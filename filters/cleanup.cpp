@@ -35,6 +35,9 @@
 
 #include "core_filters.h"
 
+#include <aam/core_filter_names.h>
+#include <aam/filter_binding.h>
+
 #include <string>
 #include <vector>
 
@@ -318,92 +321,57 @@ Status cleanup(Document& doc, const CleanupOptions& options, CleanupReport* repo
 
 namespace {
 
-ParamSpec bool_param(const char* name, const char* label, const char* help, bool default_value) {
-  ParamSpec p;
-  p.name = name;
-  p.type = ParamType::Bool;
-  p.label = label;
-  p.help = help;
-  p.default_value = default_value;
-  return p;
+std::string summary(const CleanupOptions&, const CleanupReport& r) {
+  std::string s = "removed " + std::to_string(r.groups_removed) + " empty groups and " +
+                  std::to_string(r.objects_removed) + " empty objects; materials: " +
+                  std::to_string(r.materials_merged) + " merged, " + std::to_string(r.materials_removed) +
+                  " unused removed; sub-materials: " + std::to_string(r.sub_materials_merged) + " merged, " +
+                  std::to_string(r.sub_materials_removed) + " unused removed";
+  if (r.empty_objects_kept > 0)
+    s += "; kept " + std::to_string(r.empty_objects_kept) + " object(s) without triangles";
+  return s;
 }
-
-FilterInfo make_info() {
-  FilterInfo info;
-  info.id = std::string(kCleanupName);
-  info.name = "Clean up groups, objects and materials";
-  info.description =
-      "Removes groups without triangles and objects without triangles that are no parent, bone, "
-      "animated node or holder of other data; merges materials equal in every rendering field (names "
-      "ignored unless match_names) and identical sub-materials of a multi-material; drops materials no "
-      "object uses and sub-materials no group selects (group id mod NSubs, as XVR does), renumbering "
-      "Mat#, MatID, group ids and, when they were 0..n-1, object ids with their Par: references. "
-      "Triangles and texture blocks of used materials are never touched.";
-  info.category = FilterCategory::Cleaning;
-  info.params.push_back(bool_param("remove_empty_groups", "Remove empty groups",
-                                   "Remove groups without triangles.", kCleanupDefaults.remove_empty_groups));
-  info.params.push_back(bool_param("remove_empty_objects", "Remove empty objects",
-                                   "Remove objects without triangles that hold nothing else (no children, "
-                                   "animation, pivot, transform, skin or user properties).",
-                                   kCleanupDefaults.remove_empty_objects));
-  info.params.push_back(
-      bool_param("merge_materials", "Merge identical materials",
-                 "Merge materials, and sub-materials of one multi-material, that are equal in "
-                 "every field but their number.",
-                 kCleanupDefaults.merge_materials));
-  info.params.push_back(bool_param("match_names", "Names must match",
-                                   "Merge materials only if their names are equal too (XVR ignores names).",
-                                   kCleanupDefaults.match_names));
-  info.params.push_back(bool_param("remove_unused_materials", "Remove unused materials",
-                                   "Drop materials no object uses and sub-materials no group selects.",
-                                   kCleanupDefaults.remove_unused_materials));
-  return info;
-}
-
-class CleanupFilter final : public Filter {
-public:
-  const FilterInfo& info() const override {
-    static const FilterInfo info = make_info();
-    return info;
-  }
-
-  FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
-    CleanupOptions options;
-    options.remove_empty_groups = params.get_bool("remove_empty_groups");
-    options.remove_empty_objects = params.get_bool("remove_empty_objects");
-    options.merge_materials = params.get_bool("merge_materials");
-    options.match_names = params.get_bool("match_names");
-    options.remove_unused_materials = params.get_bool("remove_unused_materials");
-    CleanupReport r;
-    FilterResult result;
-    result.status = cleanup(doc, options, &r, &progress);
-    if (!result.status.ok()) return result;
-    result.add("groups_removed", static_cast<int64_t>(r.groups_removed));
-    result.add("objects_removed", static_cast<int64_t>(r.objects_removed));
-    result.add("empty_objects_kept", static_cast<int64_t>(r.empty_objects_kept));
-    result.add("materials_merged", static_cast<int64_t>(r.materials_merged));
-    result.add("materials_removed", static_cast<int64_t>(r.materials_removed));
-    result.add("sub_materials_merged", static_cast<int64_t>(r.sub_materials_merged));
-    result.add("sub_materials_removed", static_cast<int64_t>(r.sub_materials_removed));
-    result.add("material_ids_changed", static_cast<int64_t>(r.material_ids_changed));
-    result.add("group_ids_changed", static_cast<int64_t>(r.group_ids_changed));
-    result.add("object_ids_changed", static_cast<int64_t>(r.object_ids_changed));
-    result.summary = "removed " + std::to_string(r.groups_removed) + " empty groups and " +
-                     std::to_string(r.objects_removed) +
-                     " empty objects; materials: " + std::to_string(r.materials_merged) + " merged, " +
-                     std::to_string(r.materials_removed) +
-                     " unused removed; sub-materials: " + std::to_string(r.sub_materials_merged) +
-                     " merged, " + std::to_string(r.sub_materials_removed) + " unused removed";
-    if (r.empty_objects_kept > 0)
-      result.summary += "; kept " + std::to_string(r.empty_objects_kept) + " object(s) without triangles";
-    return result;
-  }
-};
 
 } // namespace
 
 const Filter& cleanup_filter() {
-  static const CleanupFilter filter;
+  static const FilterBinding<CleanupOptions, CleanupReport> filter{
+      {core_filters::kCleanup, "Clean up groups, objects and materials", FilterCategory::Cleaning,
+       "Removes groups without triangles and objects without triangles that are no parent, bone, "
+       "animated node or holder of other data; merges materials equal in every rendering field (names "
+       "ignored unless match_names) and identical sub-materials of a multi-material; drops materials no "
+       "object uses and sub-materials no group selects (group id mod NSubs, as XVR does), renumbering "
+       "Mat#, MatID, group ids and, when they were 0..n-1, object ids with their Par: references. "
+       "Triangles and texture blocks of used materials are never touched."},
+      ParamTable<CleanupOptions>()
+          .flag("remove_empty_groups", &CleanupOptions::remove_empty_groups, "Remove empty groups",
+                "Remove groups without triangles.")
+          .flag("remove_empty_objects", &CleanupOptions::remove_empty_objects, "Remove empty objects",
+                "Remove objects without triangles that hold nothing else (no children, animation, pivot, "
+                "transform, skin or user properties).")
+          .flag("merge_materials", &CleanupOptions::merge_materials, "Merge identical materials",
+                "Merge materials, and sub-materials of one multi-material, that are equal in every field but "
+                "their number.")
+          .flag("match_names", &CleanupOptions::match_names, "Names must match",
+                "Merge materials only if their names are equal too (XVR ignores names).")
+          .flag("remove_unused_materials", &CleanupOptions::remove_unused_materials, "Remove unused materials",
+                "Drop materials no object uses and sub-materials no group selects."),
+      OutputTable<CleanupReport>()
+          .count("groups_removed", &CleanupReport::groups_removed, "Groups without triangles removed.")
+          .count("objects_removed", &CleanupReport::objects_removed, "Empty objects removed.")
+          .count("empty_objects_kept", &CleanupReport::empty_objects_kept,
+                 "Objects without triangles kept (a parent, animation, character data, ...).")
+          .count("materials_merged", &CleanupReport::materials_merged,
+                 "Top-level materials dropped as identical to an earlier one.")
+          .count("materials_removed", &CleanupReport::materials_removed, "Top-level materials no object used.")
+          .count("sub_materials_merged", &CleanupReport::sub_materials_merged,
+                 "Sub-materials dropped as identical to another of the same multi-material.")
+          .count("sub_materials_removed", &CleanupReport::sub_materials_removed, "Sub-materials no group selected.")
+          .count("material_ids_changed", &CleanupReport::material_ids_changed, "Objects whose MatID changed.")
+          .count("group_ids_changed", &CleanupReport::group_ids_changed, "Groups whose NEWGROUP id changed.")
+          .count("object_ids_changed", &CleanupReport::object_ids_changed,
+                 "Objects whose Obj: id changed (Par: follows)."),
+      cleanup, summary};
   return filter;
 }
 

@@ -5,12 +5,8 @@
 #include <aam/filter.h>
 
 #include <cstddef>
-#include <string_view>
 
 namespace aam::filters {
-
-/// The filter's stable id (scripts, pipelines and --filter bind to it).
-inline constexpr std::string_view kCleanupName = "cleanup";
 
 struct CleanupOptions {
   /// Remove groups without triangles. Default: true.

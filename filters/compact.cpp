@@ -26,6 +26,9 @@
 #include "common/merge.h"
 #include "core_filters.h"
 
+#include <aam/core_filter_names.h>
+#include <aam/filter_binding.h>
+
 #include <string>
 
 namespace aam::filters {
@@ -80,70 +83,43 @@ Status compact(Document& doc, const CompactOptions& options, CompactReport* repo
 
 namespace {
 
-FilterInfo make_info() {
-  FilterInfo info;
-  info.id = std::string(kCompactName);
-  info.name = "Compact vertex lists";
-  info.description =
-      "The inverse of split: merges vertices equal in every Full frame (and in their per-vertex color), "
-      "equal texture vertices and equal normals, and drops those no triangle uses, so positions, "
-      "texture vertices and normals are separate minimal lists again. Triangles are never added, "
-      "dropped or reordered; only their indices change.";
-  info.category = FilterCategory::Cleaning;
-
-  ParamSpec normals;
-  normals.name = "normals";
-  normals.type = ParamType::Bool;
-  normals.label = "Compact normals";
-  normals.help = "Merge equal normals and drop unused ones as well.";
-  normals.default_value = kCompactDefaults.normals;
-  info.params.push_back(normals);
-  return info;
+std::string summary(const CompactOptions&, const CompactReport& r) {
+  std::string s = "vertices " + std::to_string(r.vertices_before) + " -> " + std::to_string(r.vertices_after) +
+                  ", texture vertices " + std::to_string(r.tex_coords_before) + " -> " +
+                  std::to_string(r.tex_coords_after) + ", normals " + std::to_string(r.normals_before) + " -> " +
+                  std::to_string(r.normals_after);
+  if (r.objects_vertices_kept > 0)
+    s += "; vertex list kept in " + std::to_string(r.objects_vertices_kept) + " object(s) (SKIN: Y or C_List)";
+  return s;
 }
-
-class CompactFilter final : public Filter {
-public:
-  const FilterInfo& info() const override {
-    static const FilterInfo info = make_info();
-    return info;
-  }
-
-  FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
-    CompactOptions options;
-    options.normals = params.get_bool("normals");
-    CompactReport r;
-    FilterResult result;
-    result.status = compact(doc, options, &r, &progress);
-    if (result.status.code == Status::Code::InvalidInput) return result;
-    result.add("vertices_before", static_cast<int64_t>(r.vertices_before));
-    result.add("vertices_after", static_cast<int64_t>(r.vertices_after));
-    result.add("vertices_merged", static_cast<int64_t>(r.vertices_merged));
-    result.add("vertices_unused", static_cast<int64_t>(r.vertices_unused));
-    result.add("tex_coords_before", static_cast<int64_t>(r.tex_coords_before));
-    result.add("tex_coords_after", static_cast<int64_t>(r.tex_coords_after));
-    result.add("tex_coords_merged", static_cast<int64_t>(r.tex_coords_merged));
-    result.add("tex_coords_unused", static_cast<int64_t>(r.tex_coords_unused));
-    result.add("normals_before", static_cast<int64_t>(r.normals_before));
-    result.add("normals_after", static_cast<int64_t>(r.normals_after));
-    result.add("normals_merged", static_cast<int64_t>(r.normals_merged));
-    result.add("normals_unused", static_cast<int64_t>(r.normals_unused));
-    result.add("objects_vertices_kept", static_cast<int64_t>(r.objects_vertices_kept));
-    result.summary = "vertices " + std::to_string(r.vertices_before) + " -> " +
-                     std::to_string(r.vertices_after) + ", texture vertices " +
-                     std::to_string(r.tex_coords_before) + " -> " + std::to_string(r.tex_coords_after) +
-                     ", normals " + std::to_string(r.normals_before) + " -> " +
-                     std::to_string(r.normals_after);
-    if (r.objects_vertices_kept > 0)
-      result.summary += "; vertex list kept in " + std::to_string(r.objects_vertices_kept) +
-                        " object(s) (SKIN: Y or C_List)";
-    return result;
-  }
-};
 
 } // namespace
 
 const Filter& compact_filter() {
-  static const CompactFilter filter;
+  static const FilterBinding<CompactOptions, CompactReport> filter{
+      {core_filters::kCompact, "Compact vertex lists", FilterCategory::Cleaning,
+       "The inverse of split: merges vertices equal in every Full frame (and in their per-vertex color), "
+       "equal texture vertices and equal normals, and drops those no triangle uses, so positions, "
+       "texture vertices and normals are separate minimal lists again. Triangles are never added, "
+       "dropped or reordered; only their indices change."},
+      ParamTable<CompactOptions>().flag("normals", &CompactOptions::normals, "Compact normals",
+                                        "Merge equal normals and drop unused ones as well."),
+      OutputTable<CompactReport>()
+          .count("vertices_before", &CompactReport::vertices_before, "V_List entries before, all objects.")
+          .count("vertices_after", &CompactReport::vertices_after, "V_List entries after.")
+          .count("vertices_merged", &CompactReport::vertices_merged, "Vertices equal to an earlier used one.")
+          .count("vertices_unused", &CompactReport::vertices_unused, "Vertices no triangle uses, dropped.")
+          .count("tex_coords_before", &CompactReport::tex_coords_before, "TV_List entries before.")
+          .count("tex_coords_after", &CompactReport::tex_coords_after, "TV_List entries after.")
+          .count("tex_coords_merged", &CompactReport::tex_coords_merged, "Texture vertices equal to an earlier one.")
+          .count("tex_coords_unused", &CompactReport::tex_coords_unused, "Texture vertices no triangle uses.")
+          .count("normals_before", &CompactReport::normals_before, "Normals before.")
+          .count("normals_after", &CompactReport::normals_after, "Normals after.")
+          .count("normals_merged", &CompactReport::normals_merged, "Normals equal to an earlier one.")
+          .count("normals_unused", &CompactReport::normals_unused, "Normals no triangle uses.")
+          .count("objects_vertices_kept", &CompactReport::objects_vertices_kept,
+                 "Objects whose vertex list was kept (SKIN: Y, or a C_List not one color per vertex)."),
+      compact, summary};
   return filter;
 }
 

@@ -1,17 +1,14 @@
-// The core filters' registrations: each is defined in the filter's own file
-// (weld.cpp defines weld_filter(), ...) and listed once by core_plugin.cpp.
+// The core filters as Filter objects (for the core plugin and the tests):
+// `const Filter& weld_filter()`, ... one per line of core_filters.def, each
+// defined in the filter's own file.
 #pragma once
 
 #include <aam/filter.h>
 
 namespace aam::filters {
 
-const Filter& cleanup_filter();
-const Filter& weld_filter();
-const Filter& compact_filter();
-const Filter& normals_filter();
-const Filter& split_filter();
-const Filter& reorder_filter();
-const Filter& simplify_filter();
+#define AAM_CORE_FILTER(id) const Filter& id##_filter();
+#include "core_filters.def"
+#undef AAM_CORE_FILTER
 
 } // namespace aam::filters

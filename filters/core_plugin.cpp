@@ -3,9 +3,14 @@
 // built-in filters are loaded, version-checked and listed like the rest.
 #include "core_filters.h"
 
-using namespace aam::filters;
+namespace {
 
-// note: the order here is irrelevant (the host's registry sorts by id); it
-// follows core_filters.h so that a missing registration is easy to spot.
-AAM_DECLARE_PLUGIN("core", &cleanup_filter(), &weld_filter(), &compact_filter(), &normals_filter(),
-                   &split_filter(), &reorder_filter(), &simplify_filter());
+const aam::Filter* const kCoreFilters[] = {
+#define AAM_CORE_FILTER(id) &aam::filters::id##_filter(),
+#include "core_filters.def"
+#undef AAM_CORE_FILTER
+};
+
+} // namespace
+
+AAM_DECLARE_PLUGIN_TABLE("core", kCoreFilters)

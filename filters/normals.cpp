@@ -58,6 +58,9 @@
 #include "common/remap.h"
 #include "core_filters.h"
 
+#include <aam/core_filter_names.h>
+#include <aam/filter_binding.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -555,79 +558,49 @@ Status normals(Document& doc, const NormalsOptions& options, NormalsReport* repo
 
 namespace {
 
-class NormalsFilter final : public Filter {
-public:
-  const FilterInfo& info() const override {
-    static const FilterInfo kInfo = [] {
-      FilterInfo i;
-      i.id = std::string(kNormalsName);
-      i.name = "Smoothing-group normals";
-      i.description =
-          "Computes per-corner render normals of frame 0 with 3ds Max smoothing-group semantics: at a "
-          "vertex, a face averages the faces whose smoothing masks share a bit with its own (not "
-          "transitively); mask 0 is flat; vertices at the same position count as one, so files pre-split "
-          "along UV seams still smooth across them. Without SmGEnabled, faces within the crease angle "
-          "are averaged. Zero-area triangles add nothing and take a neighbour's normal. The normals are "
-          "not written to AAM (the format has none): later filters (split) and the exports (OBJ, PLY) "
-          "use them.";
-      i.category = FilterCategory::Normals;
-      ParamSpec weighting;
-      weighting.name = "weighting";
-      weighting.type = ParamType::Enum;
-      weighting.label = "Weighting";
-      weighting.help = "How faces are weighted in the average at a vertex: by corner angle (3ds Max) or by "
-                       "face area.";
-      weighting.default_value = std::string(weighting_name(kNormalsDefaults.weighting));
-      weighting.choices = {"angle", "area"};
-      i.params.push_back(weighting);
-      ParamSpec crease;
-      crease.name = "crease_angle";
-      crease.type = ParamType::Float;
-      crease.label = "Crease angle";
-      crease.help = "Without SmGEnabled only: faces whose normals differ by at most this many degrees "
-                    "are smoothed together (180 smooths everything).";
-      crease.default_value = kNormalsDefaults.crease_angle;
-      crease.min = 0.0;
-      crease.max = 180.0;
-      i.params.push_back(crease);
-      return i;
-    }();
-    return kInfo;
-  }
+std::string summary(const NormalsOptions& options, const NormalsReport& r) {
+  const std::string how = r.smoothing_groups
+                              ? "smoothing groups"
+                              : "crease angle " + param_value_text(ParamValue(options.crease_angle)) + " deg";
+  std::string s = std::to_string(r.normals) + " normals for " + std::to_string(r.corners) + " corners (" + how +
+                  ", " + weighting_name(options.weighting) + "-weighted)";
+  if (r.degenerate_triangles) s += ", " + std::to_string(r.degenerate_triangles) + " degenerate triangles";
+  return s;
+}
 
-  FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
-    NormalsOptions options;
-    options.weighting =
-        params.get_string("weighting") == "area" ? NormalWeighting::Area : NormalWeighting::Angle;
-    options.crease_angle = params.get_float("crease_angle");
-    NormalsReport report;
-    FilterResult result;
-    result.status = normals(doc, options, &report, &progress);
-    if (!result.status.ok()) {
-      result.summary = result.status.message;
-      return result;
-    }
-    result.add("objects", static_cast<int64_t>(report.objects));
-    result.add("corners", static_cast<int64_t>(report.corners));
-    result.add("normals", static_cast<int64_t>(report.normals));
-    result.add("degenerate_triangles", static_cast<int64_t>(report.degenerate_triangles));
-    result.add("mode", std::string(report.smoothing_groups ? "smoothing_groups" : "crease_angle"));
-    std::string how = report.smoothing_groups
-                          ? "smoothing groups"
-                          : "crease angle " + param_value_text(ParamValue(options.crease_angle)) + " deg";
-    result.summary = std::to_string(report.normals) + " normals for " + std::to_string(report.corners) +
-                     " corners (" + how + ", " + weighting_name(options.weighting) + "-weighted)";
-    if (report.degenerate_triangles)
-      result.summary += ", " + std::to_string(report.degenerate_triangles) + " degenerate triangles";
-    return result;
-  }
-};
+OutputValue mode(const NormalsReport& r) {
+  return std::string(r.smoothing_groups ? "smoothing_groups" : "crease_angle");
+}
 
 } // namespace
 
 const Filter& normals_filter() {
-  static const NormalsFilter kFilter;
-  return kFilter;
+  static const FilterBinding<NormalsOptions, NormalsReport> filter{
+      {core_filters::kNormals, "Smoothing-group normals", FilterCategory::Normals,
+       "Computes per-corner render normals of frame 0 with 3ds Max smoothing-group semantics: at a "
+       "vertex, a face averages the faces whose smoothing masks share a bit with its own (not "
+       "transitively); mask 0 is flat; vertices at the same position count as one, so files pre-split "
+       "along UV seams still smooth across them. Without SmGEnabled, faces within the crease angle "
+       "are averaged. Zero-area triangles add nothing and take a neighbour's normal. The normals are "
+       "not written to AAM (the format has none): later filters (split) and the exports (OBJ, PLY) "
+       "use them."},
+      ParamTable<NormalsOptions>()
+          .choice("weighting", &NormalsOptions::weighting, "Weighting",
+                  "How faces are weighted in the average at a vertex: by corner angle (3ds Max) or by face area.",
+                  {{"angle", NormalWeighting::Angle}, {"area", NormalWeighting::Area}})
+          .number("crease_angle", &NormalsOptions::crease_angle, "Crease angle",
+                  "Without SmGEnabled only: faces whose normals differ by at most this many degrees are smoothed "
+                  "together (180 smooths everything).",
+                  0.0, 180.0),
+      OutputTable<NormalsReport>()
+          .count("objects", &NormalsReport::objects, "Objects given normals (every object).")
+          .count("corners", &NormalsReport::corners, "Corners given a normal: 3 per triangle.")
+          .count("normals", &NormalsReport::normals, "Entries in all objects' normal lists after the run.")
+          .count("degenerate_triangles", &NormalsReport::degenerate_triangles,
+                 "Zero-area triangles (they took a neighbour's normal).")
+          .computed("mode", "What decided which faces smooth together: smoothing_groups or crease_angle.", mode),
+      normals, summary};
+  return filter;
 }
 
 } // namespace aam::filters

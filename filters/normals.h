@@ -6,12 +6,8 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
 
 namespace aam::filters {
-
-/// The filter's stable id (scripts, pipelines and --filter bind to it).
-inline constexpr std::string_view kNormalsName = "normals";
 
 /// How the faces averaged at a corner are weighted.
 enum class NormalWeighting : uint8_t {

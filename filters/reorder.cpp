@@ -61,6 +61,9 @@
 #include "common/remap.h"
 #include "core_filters.h"
 
+#include <aam/core_filter_names.h>
+#include <aam/filter_binding.h>
+
 #include <meshoptimizer.h>
 
 #include <algorithm>
@@ -373,90 +376,51 @@ Status reorder(Document& doc, const ReorderOptions& options, ReorderReport* repo
 
 namespace {
 
-FilterInfo make_info() {
-  FilterInfo info;
-  info.id = std::string(kReorderName);
-  info.name = "Reorder for vertex cache and fetch";
-  info.description =
-      "Reorders the triangles inside each group for the GPU's post-transform vertex cache "
-      "(meshoptimizer's optimizeVertexCache; a group keeps its order unless the new one has fewer "
-      "cache misses), then renumbers vertices in order of first use for fetch locality, with every "
-      "Full frame, per-vertex colors, texture vertices and normals following. Nothing is added or "
-      "removed and no triangle changes group or sub-material; the pre-split layout is kept. Reports "
-      "the ACMR (vertices transformed per triangle in a FIFO cache) before and after.";
-  info.category = FilterCategory::Remeshing;
-
-  ParamSpec triangles;
-  triangles.name = "triangles";
-  triangles.type = ParamType::Bool;
-  triangles.label = "Reorder triangles";
-  triangles.help = "Reorder the triangles inside each group for the vertex cache.";
-  triangles.default_value = kReorderDefaults.triangles;
-  info.params.push_back(triangles);
-
-  ParamSpec vertices;
-  vertices.name = "vertices";
-  vertices.type = ParamType::Bool;
-  vertices.label = "Reorder vertices";
-  vertices.help = "Renumber vertices, texture vertices and normals in order of first use.";
-  vertices.default_value = kReorderDefaults.vertices;
-  info.params.push_back(vertices);
-
-  ParamSpec cache;
-  cache.name = "cache_size";
-  cache.type = ParamType::Int;
-  cache.label = "Cache size";
-  cache.help =
-      "Entries of the FIFO vertex cache that measures the ACMR and decides whether a new order is kept.";
-  cache.default_value = static_cast<int64_t>(kReorderDefaults.cache_size);
-  cache.min = 3;
-  cache.max = 256;
-  info.params.push_back(cache);
-  return info;
+std::string summary(const ReorderOptions&, const ReorderReport& r) {
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "ACMR %.3f -> %.3f (FIFO %d) over %zu triangles; %zu group%s reordered, %zu vertices moved",
+                r.acmr_before, r.acmr_after, r.cache_size, r.triangles, r.groups_reordered,
+                r.groups_reordered == 1 ? "" : "s", r.vertices_moved);
+  std::string s = line;
+  if (r.objects_vertex_order_kept > 0)
+    s += "; vertex order kept in " + std::to_string(r.objects_vertex_order_kept) + " object(s) (SKIN: Y or C_List)";
+  return s;
 }
-
-class ReorderFilter final : public Filter {
-public:
-  const FilterInfo& info() const override {
-    static const FilterInfo info = make_info();
-    return info;
-  }
-
-  FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
-    ReorderOptions options;
-    options.triangles = params.get_bool("triangles");
-    options.vertices = params.get_bool("vertices");
-    options.cache_size = static_cast<int>(params.get_int("cache_size"));
-    ReorderReport r;
-    FilterResult result;
-    result.status = reorder(doc, options, &r, &progress);
-    if (result.status.code == Status::Code::InvalidInput) return result;
-    result.add("acmr_before", r.acmr_before);
-    result.add("acmr_after", r.acmr_after);
-    result.add("cache_size", static_cast<int64_t>(r.cache_size));
-    result.add("triangles", static_cast<int64_t>(r.triangles));
-    result.add("groups_reordered", static_cast<int64_t>(r.groups_reordered));
-    result.add("groups_kept", static_cast<int64_t>(r.groups_kept));
-    result.add("vertices_moved", static_cast<int64_t>(r.vertices_moved));
-    result.add("tex_coords_moved", static_cast<int64_t>(r.tex_coords_moved));
-    result.add("objects_vertex_order_kept", static_cast<int64_t>(r.objects_vertex_order_kept));
-    char line[160];
-    std::snprintf(line, sizeof line,
-                  "ACMR %.3f -> %.3f (FIFO %d) over %zu triangles; %zu group%s reordered, %zu vertices moved",
-                  r.acmr_before, r.acmr_after, r.cache_size, r.triangles, r.groups_reordered,
-                  r.groups_reordered == 1 ? "" : "s", r.vertices_moved);
-    result.summary = line;
-    if (r.objects_vertex_order_kept > 0)
-      result.summary += "; vertex order kept in " + std::to_string(r.objects_vertex_order_kept) +
-                        " object(s) (SKIN: Y or C_List)";
-    return result;
-  }
-};
 
 } // namespace
 
 const Filter& reorder_filter() {
-  static const ReorderFilter filter;
+  static const FilterBinding<ReorderOptions, ReorderReport> filter{
+      {core_filters::kReorder, "Reorder for vertex cache and fetch", FilterCategory::Remeshing,
+       "Reorders the triangles inside each group for the GPU's post-transform vertex cache "
+       "(meshoptimizer's optimizeVertexCache; a group keeps its order unless the new one has fewer "
+       "cache misses), then renumbers vertices in order of first use for fetch locality, with every "
+       "Full frame, per-vertex colors, texture vertices and normals following. Nothing is added or "
+       "removed and no triangle changes group or sub-material; the pre-split layout is kept. Reports "
+       "the ACMR (vertices transformed per triangle in a FIFO cache) before and after."},
+      ParamTable<ReorderOptions>()
+          .flag("triangles", &ReorderOptions::triangles, "Reorder triangles",
+                "Reorder the triangles inside each group for the vertex cache.")
+          .flag("vertices", &ReorderOptions::vertices, "Reorder vertices",
+                "Renumber vertices, texture vertices and normals in order of first use.")
+          .integer("cache_size", &ReorderOptions::cache_size, "Cache size",
+                   "Entries of the FIFO vertex cache that measures the ACMR and decides whether a new order is "
+                   "kept.",
+                   3, 256),
+      OutputTable<ReorderReport>()
+          .number("acmr_before", &ReorderReport::acmr_before,
+                  "Vertices transformed per triangle before, in a FIFO of cache_size entries.")
+          .number("acmr_after", &ReorderReport::acmr_after, "The same after.")
+          .count("cache_size", &ReorderReport::cache_size, "The FIFO size measured with.")
+          .count("triangles", &ReorderReport::triangles, "Triangles over all groups.")
+          .count("groups_reordered", &ReorderReport::groups_reordered, "Groups whose triangle order changed.")
+          .count("groups_kept", &ReorderReport::groups_kept, "Non-trivial groups the optimizer did not improve.")
+          .count("vertices_moved", &ReorderReport::vertices_moved, "Vertices whose index changed.")
+          .count("tex_coords_moved", &ReorderReport::tex_coords_moved, "Texture vertices whose index changed.")
+          .count("objects_vertex_order_kept", &ReorderReport::objects_vertex_order_kept,
+                 "Objects whose vertex order was kept (SKIN: Y, or a C_List not one color per vertex)."),
+      reorder, summary};
   return filter;
 }
 

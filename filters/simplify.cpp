@@ -36,11 +36,12 @@
 //   bits. Normals no longer match the triangles and are cleared.
 #include "simplify.h"
 
-#include "common/hash.h"
-#include "common/layers.h"
+#include <aam/hash.h>
 #include "common/merge.h"
 #include "common/remap.h"
 #include "core_filters.h"
+#include <aam/core_filter_names.h>
+#include <aam/filter_binding.h>
 #include "simplify/simplify_core.h"
 
 #include <aam/aamio.h>
@@ -352,6 +353,18 @@ std::string number(double v) {
 
 } // namespace
 
+namespace {
+
+/// The rule across the targets, shared by simplify() and the filter's
+/// parameter check (so `simplify:ratio=0` alone is a usage error).
+std::string stop_rule(const SimplifyOptions& options) {
+  if (options.ratio == 0.0 && options.target_triangles == 0 && options.max_error == 0.0)
+    return "nothing would stop it: ratio, target_triangles and max_error are all 0 (give at least one)";
+  return {};
+}
+
+} // namespace
+
 Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* report, Progress* progress) {
   if (!(options.ratio >= 0.0 && options.ratio <= 1.0))
     return Status::invalid("simplify: ratio must be in 0..1 (a fraction of the triangles), got " +
@@ -363,8 +376,7 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
   if (!(options.uv_weight >= 0.0) || !(options.lightmap_weight >= 0.0) || !std::isfinite(options.uv_weight) ||
       !std::isfinite(options.lightmap_weight))
     return Status::invalid("simplify: uv_weight and lightmap_weight must be finite and >= 0");
-  if (options.ratio == 0.0 && options.target_triangles == 0 && options.max_error == 0.0)
-    return Status::invalid("simplify: nothing would stop it: give a ratio, target_triangles or max_error");
+  if (std::string problem = stop_rule(options); !problem.empty()) return Status::invalid("simplify: " + problem);
   const std::string problem = check_document(doc);
   if (!problem.empty()) return Status::invalid("simplify: " + problem);
 
@@ -464,155 +476,87 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
 
 namespace {
 
-FilterInfo make_info() {
-  FilterInfo info;
-  info.id = std::string(kSimplifyName);
-  info.name = "Simplify (quadric edge collapse)";
-  info.description =
-      "Reduces the triangle count by quadric edge collapse with optimal vertex placement, keeping what XVR "
+std::string summary(const SimplifyOptions&, const SimplifyReport& r) {
+  std::string s = std::to_string(r.triangles_before) + " -> " + std::to_string(r.triangles_after) +
+                  " triangles (target " + std::to_string(r.target) + "), error " + number(r.error) +
+                  " of the diagonal; " + std::to_string(r.feature_vertices) + " vertices on feature lines, " +
+                  std::to_string(r.locked_vertices) + " locked";
+  if (r.objects_skipped > 0)
+    s += "; " + std::to_string(r.objects_skipped) + " object(s) unchanged (SKIN: Y or C_List)";
+  if (r.degenerate_triangles > 0) s += "; " + std::to_string(r.degenerate_triangles) + " degenerate triangles dropped";
+  if (r.normals_dropped > 0) s += "; normals cleared (run normals after)";
+  return s;
+}
+
+OutputValue error_distance(const SimplifyReport& r) {
+  return r.error * r.diagonal;
+}
+
+} // namespace
+
+const Filter& simplify_filter() {
+  static const FilterBinding<SimplifyOptions, SimplifyReport> filter{
+      {core_filters::kSimplify, "Simplify (quadric edge collapse)", FilterCategory::Remeshing,
+       "Reduces the triangle count by quadric edge collapse with optimal vertex placement, keeping what XVR "
       "renders: UV seams of both layers, smoothing-group borders, group (sub-material) borders and open "
       "borders are feature lines whose vertices move only along them; no triangle flips and the mesh stays "
       "manifold where it was. Full animation is simplified once for all frames (errors summed), so every "
       "frame keeps the same topology; characters are simplified per object in their own frames. By default "
       "the targets apply to the scene total with one error order for all objects. Stops at the first of "
-      "ratio, target_triangles and max_error. Normals are cleared (run normals after).";
-  info.category = FilterCategory::Remeshing;
-
-  ParamSpec ratio;
-  ratio.name = "ratio";
-  ratio.type = ParamType::Float;
-  ratio.label = "Ratio";
-  ratio.help = "Fraction of the triangles to keep (0..1; 0: no ratio target).";
-  ratio.default_value = kSimplifyDefaults.ratio;
-  ratio.min = 0;
-  ratio.max = 1;
-  info.params.push_back(ratio);
-
-  ParamSpec target;
-  target.name = "target_triangles";
-  target.type = ParamType::Int;
-  target.label = "Target triangles";
-  target.help = "Keep at most this many triangles (0: no absolute target).";
-  target.default_value = static_cast<int64_t>(kSimplifyDefaults.target_triangles);
-  target.min = 0;
-  target.max = 4294967295.0;
-  info.params.push_back(target);
-
-  ParamSpec error;
-  error.name = "max_error";
-  error.type = ParamType::Float;
-  error.label = "Maximum error";
-  error.help = "Never collapse where the quadric error (an RMS distance to the original faces, UV terms "
-               "included) would exceed this fraction of the bounding-box diagonal (0: no limit).";
-  error.default_value = kSimplifyDefaults.max_error;
-  error.min = 0;
-  error.max = 1;
-  info.params.push_back(error);
-
-  ParamSpec borders;
-  borders.name = "lock_borders";
-  borders.type = ParamType::Bool;
-  borders.label = "Lock open borders";
-  borders.help = "Never move a vertex on an open border (otherwise it moves only along the border).";
-  borders.default_value = kSimplifyDefaults.lock_borders;
-  info.params.push_back(borders);
-
-  ParamSpec uv;
-  uv.name = "uv_weight";
-  uv.type = ParamType::Float;
-  uv.label = "UV weight";
-  uv.help = "Weight of texture layer 0 in the error, per UV unit against the diagonal (seams are kept "
-            "whatever the weight).";
-  uv.default_value = kSimplifyDefaults.uv_weight;
-  uv.min = 0;
-  uv.max = 1e6;
-  info.params.push_back(uv);
-
-  ParamSpec lightmap = uv;
-  lightmap.name = "lightmap_weight";
-  lightmap.label = "Lightmap UV weight";
-  lightmap.help = "Weight of texture layer 1 (the lightmap layer) in the error, per UV unit against the "
-                  "diagonal.";
-  lightmap.default_value = kSimplifyDefaults.lightmap_weight;
-  info.params.push_back(lightmap);
-
-  ParamSpec smoothing;
-  smoothing.name = "keep_smoothing";
-  smoothing.type = ParamType::Bool;
-  smoothing.label = "Keep smoothing borders";
-  smoothing.help =
-      "Treat smoothing-group borders (and the edges of flat mask-0 faces not coplanar with their "
-      "neighbour) as feature lines (with SmGEnabled).";
-  smoothing.default_value = kSimplifyDefaults.keep_smoothing;
-  info.params.push_back(smoothing);
-
-  ParamSpec scope;
-  scope.name = "scope";
-  scope.type = ParamType::Enum;
-  scope.label = "Scope";
-  scope.help = "scene: the targets apply to the scene total, one error order for all objects; object: "
-               "each object on its own.";
-  scope.default_value = std::string("scene");
-  scope.choices = {"scene", "object"};
-  info.params.push_back(scope);
-  return info;
-}
-
-class SimplifyFilter final : public Filter {
-public:
-  const FilterInfo& info() const override {
-    static const FilterInfo info = make_info();
-    return info;
-  }
-
-  FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
-    SimplifyOptions options;
-    options.ratio = params.get_float("ratio");
-    options.target_triangles = static_cast<size_t>(params.get_int("target_triangles"));
-    options.max_error = params.get_float("max_error");
-    options.lock_borders = params.get_bool("lock_borders");
-    options.uv_weight = params.get_float("uv_weight");
-    options.lightmap_weight = params.get_float("lightmap_weight");
-    options.keep_smoothing = params.get_bool("keep_smoothing");
-    options.scope = params.get_string("scope") == "object" ? SimplifyScope::Object : SimplifyScope::Scene;
-    SimplifyReport r;
-    FilterResult result;
-    result.status = simplify(doc, options, &r, &progress);
-    if (!result.status.ok()) return result;
-    result.add("triangles_before", static_cast<int64_t>(r.triangles_before));
-    result.add("triangles_after", static_cast<int64_t>(r.triangles_after));
-    result.add("target", static_cast<int64_t>(r.target));
-    result.add("error", r.error);
-    result.add("error_distance", r.error * r.diagonal);
-    result.add("quadric_error", r.quadric_error);
-    result.add("vertices_before", static_cast<int64_t>(r.vertices_before));
-    result.add("vertices_after", static_cast<int64_t>(r.vertices_after));
-    result.add("tex_coords_before", static_cast<int64_t>(r.tex_coords_before));
-    result.add("tex_coords_after", static_cast<int64_t>(r.tex_coords_after));
-    result.add("objects_simplified", static_cast<int64_t>(r.objects_simplified));
-    result.add("objects_skipped", static_cast<int64_t>(r.objects_skipped));
-    result.add("feature_vertices", static_cast<int64_t>(r.feature_vertices));
-    result.add("locked_vertices", static_cast<int64_t>(r.locked_vertices));
-    result.add("collapses", static_cast<int64_t>(r.collapses));
-    result.add("normals_dropped", static_cast<int64_t>(r.normals_dropped));
-    result.add("degenerate_triangles", static_cast<int64_t>(r.degenerate_triangles));
-    result.summary = std::to_string(r.triangles_before) + " -> " + std::to_string(r.triangles_after) +
-                     " triangles (target " + std::to_string(r.target) + "), error " + number(r.error) +
-                     " of the diagonal; " + std::to_string(r.feature_vertices) +
-                     " vertices on feature lines, " + std::to_string(r.locked_vertices) + " locked";
-    if (r.objects_skipped > 0)
-      result.summary += "; " + std::to_string(r.objects_skipped) + " object(s) unchanged (SKIN: Y or C_List)";
-    if (r.degenerate_triangles > 0)
-      result.summary += "; " + std::to_string(r.degenerate_triangles) + " degenerate triangles dropped";
-    if (r.normals_dropped > 0) result.summary += "; normals cleared (run normals after)";
-    return result;
-  }
-};
-
-} // namespace
-
-const Filter& simplify_filter() {
-  static const SimplifyFilter filter;
+      "ratio, target_triangles and max_error. Normals are cleared (run normals after)."},
+      ParamTable<SimplifyOptions>()
+          .number(kRatioParam, &SimplifyOptions::ratio, "Ratio",
+                  "Fraction of the triangles to keep (0..1; 0: no ratio target).", 0, 1)
+          .integer(kTargetTrianglesParam, &SimplifyOptions::target_triangles, "Target triangles",
+                   "Keep at most this many triangles (0: no absolute target).", 0, 4294967295)
+          .number("max_error", &SimplifyOptions::max_error, "Maximum error",
+                  "Never collapse where the quadric error (an RMS distance to the original faces, UV terms "
+                  "included) would exceed this fraction of the bounding-box diagonal (0: no limit).",
+                  0, 1)
+          .flag("lock_borders", &SimplifyOptions::lock_borders, "Lock open borders",
+                "Never move a vertex on an open border (otherwise it moves only along the border).")
+          .number("uv_weight", &SimplifyOptions::uv_weight, "UV weight",
+                  "Weight of texture layer 0 in the error, per UV unit against the diagonal (seams are kept "
+                  "whatever the weight).",
+                  0, 1e6)
+          .number("lightmap_weight", &SimplifyOptions::lightmap_weight, "Lightmap UV weight",
+                  "Weight of texture layer 1 (the lightmap layer) in the error, per UV unit against the diagonal.",
+                  0, 1e6)
+          .flag("keep_smoothing", &SimplifyOptions::keep_smoothing, "Keep smoothing borders",
+                "Treat smoothing-group borders (and the edges of flat mask-0 faces not coplanar with their "
+                "neighbour) as feature lines (with SmGEnabled).")
+          .choice("scope", &SimplifyOptions::scope, "Scope",
+                  "scene: the targets apply to the scene total, one error order for all objects; object: each "
+                  "object on its own.",
+                  {{"scene", SimplifyScope::Scene}, {"object", SimplifyScope::Object}})
+          .rule(stop_rule),
+      OutputTable<SimplifyReport>()
+          .count("triangles_before", &SimplifyReport::triangles_before, "Triangles of the whole document before.")
+          .count("triangles_after", &SimplifyReport::triangles_after, "Triangles of the whole document after.")
+          .count("target", &SimplifyReport::target, "The triangle target for the objects simplified.")
+          .number("error", &SimplifyReport::error,
+                  "The largest geometric collapse error, a fraction of the diagonal (an estimate; aamopt "
+                  "compare measures).")
+          .computed("error_distance", "error times the diagonal: the same as a distance.", error_distance)
+          .number("quadric_error", &SimplifyReport::quadric_error,
+                  "The largest quadric error (planes and weighted UV terms), which ranks the collapses and which "
+                  "max_error limits.")
+          .count("vertices_before", &SimplifyReport::vertices_before, "V_List entries before.")
+          .count("vertices_after", &SimplifyReport::vertices_after, "V_List entries after.")
+          .count("tex_coords_before", &SimplifyReport::tex_coords_before, "TV_List entries before.")
+          .count("tex_coords_after", &SimplifyReport::tex_coords_after, "TV_List entries after.")
+          .count("objects_simplified", &SimplifyReport::objects_simplified, "Objects simplified.")
+          .count("objects_skipped", &SimplifyReport::objects_skipped,
+                 "Objects left unchanged: SKIN: Y, or a C_List not one color per vertex.")
+          .count("feature_vertices", &SimplifyReport::feature_vertices,
+                 "Vertices on feature lines (borders, UV seams, smoothing and group borders).")
+          .count("locked_vertices", &SimplifyReport::locked_vertices, "Vertices that could not move.")
+          .count("collapses", &SimplifyReport::collapses, "Edge collapses done.")
+          .count("normals_dropped", &SimplifyReport::normals_dropped,
+                 "Objects whose normals were cleared (run normals after).")
+          .count("degenerate_triangles", &SimplifyReport::degenerate_triangles,
+                 "Dropped: two corners at one position in every frame."),
+      simplify, summary};
   return filter;
 }
 

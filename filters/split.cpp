@@ -41,9 +41,11 @@
 // alone are 47 MB). Cancelling stops between objects, never inside one.
 #include "split.h"
 
-#include "common/layers.h"
 #include "common/remap.h"
 #include "core_filters.h"
+
+#include <aam/core_filter_names.h>
+#include <aam/filter_binding.h>
 
 #include <algorithm>
 #include <array>
@@ -244,69 +246,44 @@ Status split(Document& doc, const SplitOptions& options, SplitReport* report, Pr
 
 namespace {
 
-class SplitFilter final : public Filter {
-public:
-  const FilterInfo& info() const override {
-    static const FilterInfo kInfo = [] {
-      FilterInfo i;
-      i.id = std::string(kSplitName);
-      i.name = "Split into render vertices";
-      i.description =
-          "Makes one vertex per distinct (position in every frame, normal, UV layer 0, UV layer 1) and "
-          "writes the pre-split layout newer exporters use, which XVR loads without splitting: as many "
-          "texture vertices as vertices, each TI: equal to its I:. An object using both UV layers gets "
-          "layer 0 at TV[0..V) and layer 1 at TV[V..2V) (layer-1 TI: = I: + V), since one TV_List "
-          "cannot hold both at the same index. Normals (from the normals filter) become one per vertex. "
-          "Unused vertices are dropped; objects with SKIN: Y are skipped. The inverse is compact.";
-      i.category = FilterCategory::Remeshing;
-      ParamSpec uv;
-      uv.name = "uv";
-      uv.type = ParamType::Bool;
-      uv.label = "Split by UVs";
-      uv.help = "Split by the UV layers and write the pre-split texture layout; false splits by "
-                "position and normal only and keeps TV_List and TI: as they are.";
-      uv.default_value = kSplitDefaults.uv;
-      i.params.push_back(uv);
-      return i;
-    }();
-    return kInfo;
-  }
+std::string objects(size_t n) {
+  return std::to_string(n) + (n == 1 ? " object" : " objects");
+}
 
-  FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
-    SplitOptions options;
-    options.uv = params.get_bool("uv");
-    SplitReport report;
-    FilterResult result;
-    result.status = split(doc, options, &report, &progress);
-    if (!result.status.ok()) {
-      result.summary = result.status.message;
-      return result;
-    }
-    result.add("vertices_before", static_cast<int64_t>(report.vertices_before));
-    result.add("vertices_after", static_cast<int64_t>(report.vertices_after));
-    result.add("tex_coords_before", static_cast<int64_t>(report.tex_coords_before));
-    result.add("tex_coords_after", static_cast<int64_t>(report.tex_coords_after));
-    result.add("objects_split", static_cast<int64_t>(report.objects_split));
-    result.add("objects_skipped", static_cast<int64_t>(report.objects_skipped));
-    result.add("two_layer_objects", static_cast<int64_t>(report.two_layer_objects));
-    result.summary = std::to_string(report.vertices_before) + " -> " + std::to_string(report.vertices_after) +
-                     " vertices, " + std::to_string(report.tex_coords_before) + " -> " +
-                     std::to_string(report.tex_coords_after) + " texture vertices";
-    if (report.two_layer_objects)
-      result.summary += ", " + std::to_string(report.two_layer_objects) +
-                        (report.two_layer_objects == 1 ? " object" : " objects") + " with two UV layers";
-    if (report.objects_skipped)
-      result.summary += ", " + std::to_string(report.objects_skipped) +
-                        (report.objects_skipped == 1 ? " object" : " objects") + " skipped (SKIN: Y)";
-    return result;
-  }
-};
+std::string summary(const SplitOptions&, const SplitReport& r) {
+  std::string s = std::to_string(r.vertices_before) + " -> " + std::to_string(r.vertices_after) + " vertices, " +
+                  std::to_string(r.tex_coords_before) + " -> " + std::to_string(r.tex_coords_after) +
+                  " texture vertices";
+  if (r.two_layer_objects) s += ", " + objects(r.two_layer_objects) + " with two UV layers";
+  if (r.objects_skipped) s += ", " + objects(r.objects_skipped) + " skipped (SKIN: Y)";
+  return s;
+}
 
 } // namespace
 
 const Filter& split_filter() {
-  static const SplitFilter kFilter;
-  return kFilter;
+  static const FilterBinding<SplitOptions, SplitReport> filter{
+      {core_filters::kSplit, "Split into render vertices", FilterCategory::Remeshing,
+       "Makes one vertex per distinct (position in every frame, normal, UV layer 0, UV layer 1) and "
+       "writes the pre-split layout newer exporters use, which XVR loads without splitting: as many "
+       "texture vertices as vertices, each TI: equal to its I:. An object using both UV layers gets "
+       "layer 0 at TV[0..V) and layer 1 at TV[V..2V) (layer-1 TI: = I: + V), since one TV_List "
+       "cannot hold both at the same index. Normals (from the normals filter) become one per vertex. "
+       "Unused vertices are dropped; objects with SKIN: Y are skipped. The inverse is compact."},
+      ParamTable<SplitOptions>().flag(core_filters::split::kUv, &SplitOptions::uv, "Split by UVs",
+                                      "Split by the UV layers and write the pre-split texture layout; false "
+                                      "splits by position and normal only and keeps TV_List and TI: as they are."),
+      OutputTable<SplitReport>()
+          .count("vertices_before", &SplitReport::vertices_before, "V_List entries before, all objects.")
+          .count("vertices_after", &SplitReport::vertices_after, "V_List entries after.")
+          .count("tex_coords_before", &SplitReport::tex_coords_before, "TV_List entries before.")
+          .count("tex_coords_after", &SplitReport::tex_coords_after, "TV_List entries after.")
+          .count("objects_split", &SplitReport::objects_split, "Objects whose vertices were rebuilt.")
+          .count("objects_skipped", &SplitReport::objects_skipped, "Objects left alone: SKIN: Y.")
+          .count("two_layer_objects", &SplitReport::two_layer_objects,
+                 "Objects using both UV layers (TV_List twice as long as V_List)."),
+      split, summary};
+  return filter;
 }
 
 } // namespace aam::filters

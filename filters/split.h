@@ -5,12 +5,8 @@
 #include <aam/filter.h>
 
 #include <cstddef>
-#include <string_view>
 
 namespace aam::filters {
-
-/// The filter's stable id (scripts, pipelines and --filter bind to it).
-inline constexpr std::string_view kSplitName = "split";
 
 struct SplitOptions {
   /// Split by the UV layers too, and write the pre-split texture layout.

@@ -66,6 +66,9 @@
 #include "common/remap.h"
 #include "core_filters.h"
 
+#include <aam/core_filter_names.h>
+#include <aam/filter_binding.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -421,99 +424,62 @@ Status weld(Document& doc, const WeldOptions& options, WeldReport* report, Progr
 
 namespace {
 
-FilterInfo make_info() {
-  FilterInfo info;
-  info.id = std::string(kWeldName);
-  info.name = "Weld vertices";
-  info.description =
-      "Merges vertices whose positions are equal, or within a tolerance given in percent of the "
-      "bounding-box diagonal (in index order, each vertex joins the lowest-index earlier representative "
-      "close to it in every Full frame; representatives do not move), merges equal texture vertices, "
-      "drops degenerate triangles (a repeated vertex after welding, or exactly collinear corners in "
-      "every frame) and drops the vertices, texture vertices and normals no triangle uses. Every Full "
-      "frame, per-vertex colors and every index stream follow; groups keep their sub-materials.";
-  info.category = FilterCategory::Cleaning;
-
-  ParamSpec tolerance;
-  tolerance.name = "tolerance";
-  tolerance.type = ParamType::Percentage;
-  tolerance.label = "Tolerance";
-  tolerance.help = "Largest distance between merged vertices, in percent of the bounding-box diagonal "
-                   "(0: equal positions only).";
-  tolerance.default_value = kWeldDefaults.tolerance;
-  tolerance.min = 0;
-  tolerance.max = 100;
-  info.params.push_back(tolerance);
-
-  ParamSpec tex;
-  tex.name = "merge_tex_coords";
-  tex.type = ParamType::Bool;
-  tex.label = "Merge texture vertices";
-  tex.help = "Merge texture vertices with equal (u, v).";
-  tex.default_value = kWeldDefaults.merge_tex_coords;
-  info.params.push_back(tex);
-
-  ParamSpec degenerate;
-  degenerate.name = "remove_degenerate";
-  degenerate.type = ParamType::Bool;
-  degenerate.label = "Remove degenerate triangles";
-  degenerate.help = "Drop triangles with a repeated vertex after welding or exactly collinear corners in "
-                    "every frame.";
-  degenerate.default_value = kWeldDefaults.remove_degenerate;
-  info.params.push_back(degenerate);
-  return info;
+std::string summary(const WeldOptions& options, const WeldReport& r) {
+  std::string s = "merged " + std::to_string(r.vertices_merged) + " vertices and " +
+                  std::to_string(r.tex_coords_merged) + " texture vertices; dropped " +
+                  std::to_string(r.vertices_unused) + " unused vertices, " + std::to_string(r.tex_coords_unused) +
+                  " unused texture vertices, " + std::to_string(r.triangles_repeated_index + r.triangles_zero_area) +
+                  " degenerate triangles (" + std::to_string(r.triangles_repeated_index) + " repeated index, " +
+                  std::to_string(r.triangles_zero_area) + " zero area)";
+  if (options.tolerance > 0) s += "; tolerance " + number(r.tolerance_distance);
+  if (r.objects_vertices_kept > 0)
+    s += "; vertex list kept in " + std::to_string(r.objects_vertices_kept) + " object(s) (SKIN: Y or C_List)";
+  return s;
 }
-
-class WeldFilter final : public Filter {
-public:
-  const FilterInfo& info() const override {
-    static const FilterInfo info = make_info();
-    return info;
-  }
-
-  FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
-    WeldOptions options;
-    options.tolerance = params.get_float("tolerance");
-    options.merge_tex_coords = params.get_bool("merge_tex_coords");
-    options.remove_degenerate = params.get_bool("remove_degenerate");
-    WeldReport r;
-    FilterResult result;
-    result.status = weld(doc, options, &r, &progress);
-    if (result.status.code == Status::Code::InvalidInput) return result;
-    result.add("tolerance_distance", r.tolerance_distance);
-    result.add("vertices_before", static_cast<int64_t>(r.vertices_before));
-    result.add("vertices_after", static_cast<int64_t>(r.vertices_after));
-    result.add("vertices_merged", static_cast<int64_t>(r.vertices_merged));
-    result.add("vertices_unused", static_cast<int64_t>(r.vertices_unused));
-    result.add("tex_coords_before", static_cast<int64_t>(r.tex_coords_before));
-    result.add("tex_coords_after", static_cast<int64_t>(r.tex_coords_after));
-    result.add("tex_coords_merged", static_cast<int64_t>(r.tex_coords_merged));
-    result.add("tex_coords_unused", static_cast<int64_t>(r.tex_coords_unused));
-    result.add("normals_unused", static_cast<int64_t>(r.normals_unused));
-    result.add("triangles_before", static_cast<int64_t>(r.triangles_before));
-    result.add("triangles_after", static_cast<int64_t>(r.triangles_after));
-    result.add("triangles_repeated_index", static_cast<int64_t>(r.triangles_repeated_index));
-    result.add("triangles_zero_area", static_cast<int64_t>(r.triangles_zero_area));
-    result.add("objects_vertices_kept", static_cast<int64_t>(r.objects_vertices_kept));
-    result.summary = "merged " + std::to_string(r.vertices_merged) + " vertices and " +
-                     std::to_string(r.tex_coords_merged) + " texture vertices; dropped " +
-                     std::to_string(r.vertices_unused) + " unused vertices, " +
-                     std::to_string(r.tex_coords_unused) + " unused texture vertices, " +
-                     std::to_string(r.triangles_repeated_index + r.triangles_zero_area) +
-                     " degenerate triangles (" + std::to_string(r.triangles_repeated_index) +
-                     " repeated index, " + std::to_string(r.triangles_zero_area) + " zero area)";
-    if (options.tolerance > 0) result.summary += "; tolerance " + number(r.tolerance_distance);
-    if (r.objects_vertices_kept > 0)
-      result.summary += "; vertex list kept in " + std::to_string(r.objects_vertices_kept) +
-                        " object(s) (SKIN: Y or C_List)";
-    return result;
-  }
-};
 
 } // namespace
 
 const Filter& weld_filter() {
-  static const WeldFilter filter;
+  static const FilterBinding<WeldOptions, WeldReport> filter{
+      {core_filters::kWeld, "Weld vertices", FilterCategory::Cleaning,
+       "Merges vertices whose positions are equal, or within a tolerance given in percent of the "
+       "bounding-box diagonal (in index order, each vertex joins the lowest-index earlier representative "
+       "close to it in every Full frame; representatives do not move), merges equal texture vertices, "
+       "drops degenerate triangles (a repeated vertex after welding, or exactly collinear corners in "
+       "every frame) and drops the vertices, texture vertices and normals no triangle uses. Every Full "
+       "frame, per-vertex colors and every index stream follow; groups keep their sub-materials."},
+      ParamTable<WeldOptions>()
+          .percentage(core_filters::weld::kTolerance, &WeldOptions::tolerance, "Tolerance",
+                      "Largest distance between merged vertices, in percent of the bounding-box diagonal "
+                      "(0: equal positions only).",
+                      0, 100)
+          .flag("merge_tex_coords", &WeldOptions::merge_tex_coords, "Merge texture vertices",
+                "Merge texture vertices with equal (u, v).")
+          .flag("remove_degenerate", &WeldOptions::remove_degenerate, "Remove degenerate triangles",
+                "Drop triangles with a repeated vertex after welding or exactly collinear corners in "
+                "every frame."),
+      OutputTable<WeldReport>()
+          .number("tolerance_distance", &WeldReport::tolerance_distance,
+                  "The tolerance as a distance: diagonal * tolerance / 100 (0: exact).")
+          .count("vertices_before", &WeldReport::vertices_before, "V_List entries before, all objects.")
+          .count("vertices_after", &WeldReport::vertices_after, "V_List entries after.")
+          .count("vertices_merged", &WeldReport::vertices_merged, "Vertices that joined a representative.")
+          .count("vertices_unused", &WeldReport::vertices_unused, "Other vertices dropped: no kept triangle uses them.")
+          .count("tex_coords_before", &WeldReport::tex_coords_before, "TV_List entries before.")
+          .count("tex_coords_after", &WeldReport::tex_coords_after, "TV_List entries after.")
+          .count("tex_coords_merged", &WeldReport::tex_coords_merged,
+                 "Texture vertices equal to a lower-index used one.")
+          .count("tex_coords_unused", &WeldReport::tex_coords_unused, "Texture vertices no kept triangle uses.")
+          .count("normals_unused", &WeldReport::normals_unused, "Normals only dropped triangles used.")
+          .count("triangles_before", &WeldReport::triangles_before, "Triangles before.")
+          .count("triangles_after", &WeldReport::triangles_after, "Triangles after.")
+          .count("triangles_repeated_index", &WeldReport::triangles_repeated_index,
+                 "Dropped: two corners on one vertex after welding.")
+          .count("triangles_zero_area", &WeldReport::triangles_zero_area,
+                 "Dropped: three distinct vertices, collinear in every frame.")
+          .count("objects_vertices_kept", &WeldReport::objects_vertices_kept,
+                 "Objects whose vertex list was kept (SKIN: Y, or a C_List not one color per vertex)."),
+      weld, summary};
   return filter;
 }
 

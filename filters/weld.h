@@ -5,12 +5,8 @@
 #include <aam/filter.h>
 
 #include <cstddef>
-#include <string_view>
 
 namespace aam::filters {
-
-/// The filter's stable id (scripts, pipelines and --filter bind to it).
-inline constexpr std::string_view kWeldName = "weld";
 
 struct WeldOptions {
   /// How close two vertices must be to merge, in percent of the diagonal of

@@ -196,6 +196,11 @@ DistanceResult surface_distance(const TriangleSoup& a, const TriangleSoup& b,
     result.status = Status::invalid("surface distance: samples must be at least 1");
     return result;
   }
+  if (!(options.diagonal >= 0) || !std::isfinite(options.diagonal)) {
+    result.status = Status::invalid("surface distance: diagonal must be a finite number >= 0, got " +
+                                    std::to_string(options.diagonal));
+    return result;
+  }
   if (!(options.hausdorff_error > 0) || !std::isfinite(options.hausdorff_error)) {
     result.status = Status::invalid("surface distance: hausdorff_error must be a positive number, got " +
                                     std::to_string(options.hausdorff_error));
@@ -210,7 +215,7 @@ DistanceResult surface_distance(const TriangleSoup& a, const TriangleSoup& b,
   SurfaceDistance& d = result.distance;
   d.a = sa.stats;
   d.b = sb.stats;
-  d.diagonal = sa.stats.diagonal;
+  d.diagonal = options.diagonal > 0 ? options.diagonal : sa.stats.diagonal;
   d.hausdorff_error_bound = options.hausdorff_error * d.diagonal;
 
   const bool a_empty = sa.mesh.number_of_faces() == 0, b_empty = sb.mesh.number_of_faces() == 0;

@@ -55,6 +55,11 @@ struct DistanceOptions {
   /// Measure the two directions on two threads at once (the results do not
   /// depend on it). Default: true.
   bool parallel = true;
+  /// The length the fractions and hausdorff_error refer to. 0 (default): the
+  /// diagonal of A's box (SurfaceStats::diagonal). The commands pass A's
+  /// document_diagonal (aam/queries.h), the one diagonal every percentage
+  /// and fraction in aamopt refers to.
+  double diagonal = 0;
 };
 
 /// Distances from every point of one surface to the other surface.
@@ -90,7 +95,8 @@ struct SurfaceDistance {
   /// Hausdorff distance, and the mean and RMS of the worse direction.
   Distances symmetric;
   SurfaceStats a, b;
-  /// A's bounding-box diagonal (a.diagonal): the unit of fraction().
+  /// The unit of fraction(): DistanceOptions::diagonal, or A's box diagonal
+  /// (a.diagonal).
   double diagonal = 0;
   /// The bound on each Hausdorff value's error: hausdorff_error * diagonal.
   double hausdorff_error_bound = 0;

@@ -25,18 +25,18 @@ aam_test(test_roundtrip_generated SOURCES test_roundtrip_generated.cpp LIBS aami
 aam_test(test_spec_examples SOURCES test_spec_examples.cpp LIBS aamio)
 aam_test(test_real_files SOURCES test_real_files.cpp LIBS aamio)
 aam_test(test_data_files SOURCES test_data_files.cpp LIBS aamio)
-aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_openmesh)
-aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_openmesh)
+aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_interop)
+aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_interop)
 aam_test(test_cli SOURCES test_cli.cpp LIBS aamio nlohmann_json::nlohmann_json)
 # The CLI tests run the real binary.
 add_dependencies(test_cli aamopt)
 
 # Filters: the algorithms are called directly (aam_filters); the host and
-# the plugin loading are tested through aam_filter_host.
+# the plugin loading are tested through aam_host.
 foreach(t weld compact cleanup normals split reorder filter_invariants simplify)
   aam_test(test_${t} SOURCES filters/test_${t}.cpp LIBS aam_filters)
 endforeach()
-aam_test(test_filter_host SOURCES filters/test_filter_host.cpp LIBS aam_filter_host aam_filters)
+aam_test(test_filter_host SOURCES filters/test_filter_host.cpp LIBS aam_host aam_filters aam_cli)
 add_dependencies(test_filter_host aam_test_plugins aamopt_filter_core)
 target_compile_definitions(test_filter_host PRIVATE AAM_TEST_PLUGIN_DIR="${AAM_TEST_PLUGIN_DIR}")
 # The CLI tests load the test plugins too (AAMOPT_PLUGIN_PATH) and need the

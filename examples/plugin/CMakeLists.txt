@@ -21,7 +21,7 @@ find_package(aamio REQUIRED)
 # visibility leaves AAM_DECLARE_PLUGIN's entry point as the one export.
 add_library(aamopt_filter_measure MODULE measure.cpp)
 set_target_properties(aamopt_filter_measure PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
-target_link_libraries(aamopt_filter_measure PRIVATE aamio::aamio)
+target_link_libraries(aamopt_filter_measure PRIVATE aamio::filter)
 
 include(GNUInstallDirs)
 install(TARGETS aamopt_filter_measure LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/aamopt)

@@ -276,28 +276,4 @@ void gather_vertices(Object& object, const std::vector<uint32_t>& source) {
   if (object.colors && object.colors->size() == old_count) *object.colors = pick(*object.colors, source);
 }
 
-double document_diagonal(const Document& doc) {
-  float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  bool any = false;
-  auto add = [&](const std::vector<Vec3>& list) {
-    for (const Vec3& p : list) {
-      const float c[3] = {p.x, p.y, p.z};
-      for (int a = 0; a < 3; ++a) {
-        if (!any || c[a] < lo[a]) lo[a] = c[a];
-        if (!any || c[a] > hi[a]) hi[a] = c[a];
-      }
-      any = true;
-    }
-  };
-  for (const Object& o : doc.objects) {
-    add(o.positions);
-    for (const std::vector<Vec3>& f : o.frame_positions)
-      add(f);
-  }
-  const double dx = double(hi[0]) - double(lo[0]);
-  const double dy = double(hi[1]) - double(lo[1]);
-  const double dz = double(hi[2]) - double(lo[2]);
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
-}
-
 } // namespace aam::filters

@@ -67,10 +67,4 @@ std::vector<uint32_t> value_classes(const std::vector<Vec3>& values, size_t* cou
 /// Must: every source[i] < the old vertex count.
 void gather_vertices(Object& object, const std::vector<uint32_t>& source);
 
-/// The diagonal of the bounding box of every vertex of every object in every
-/// Full frame, as stored (each object in its own frame); 0 for no vertex. The
-/// length that tolerances and errors given as a fraction of "the diagonal"
-/// refer to.
-double document_diagonal(const Document& doc);
-
 } // namespace aam::filters

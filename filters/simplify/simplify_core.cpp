@@ -22,7 +22,7 @@
 //   that no surviving triangle flips or degenerates in any frame.
 #include "simplify_core.h"
 
-#include "common/hash.h"
+#include <aam/hash.h>
 
 #include <algorithm>
 #include <cmath>

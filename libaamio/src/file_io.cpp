@@ -94,4 +94,33 @@ Status write_bytes_atomic(const std::string& path, std::string_view bytes) {
   return rename_temporary(tmp, path);
 }
 
+Status write_files_atomic(const std::vector<FileToWrite>& files, const std::function<bool()>& proceed,
+                          size_t* failed) {
+  std::vector<std::string> temporaries;
+  auto discard = [&](size_t from) {
+    for (size_t i = from; i < temporaries.size(); ++i)
+      ::unlink(temporaries[i].c_str());
+  };
+  for (const FileToWrite& f : files) {
+    std::string tmp;
+    if (Status s = write_temporary(f.path, f.bytes, &tmp); !s.ok()) {
+      discard(0);
+      if (failed) *failed = temporaries.size();
+      return s;
+    }
+    temporaries.push_back(std::move(tmp));
+  }
+  if (proceed && !proceed()) {
+    discard(0);
+    return Status::cancelled("cancelled before the files were renamed into place; none was written");
+  }
+  for (size_t i = 0; i < files.size(); ++i)
+    if (Status s = rename_temporary(temporaries[i], files[i].path); !s.ok()) {
+      discard(i + 1);
+      if (failed) *failed = i;
+      return s;
+    }
+  return Status::success();
+}
+
 } // namespace aam

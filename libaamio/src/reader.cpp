@@ -441,12 +441,37 @@ private:
 
     take_top_level_extras(kDocHeader);
     parse_materials();
+    locate_texture_files();
     take_top_level_extras(kDocMaterials);
     parse_geometry();
     take_top_level_extras(kDocEnd);
     c_.skip_space();
     if (!c_.at_end()) fail_here("end of file after ENDGEOMETRY");
     sort_extras(doc_);
+  }
+
+  /// Line and column of every FN: tag, so that commands can point at a
+  /// missing texture without scanning the input again. The materials come
+  /// first in the file and, as the exporters write them, FN: offsets
+  /// increase in the order the materials are walked here (depth-first,
+  /// primary before secondary), so one forward scan over the materials
+  /// section locates them all; another order costs a rescan, never a wrong
+  /// position (Locator restarts for a smaller offset).
+  void locate_texture_files() {
+    Locator locator(bytes_, binary_);
+    auto walk = [&](auto& self, std::vector<Material>& list) -> void {
+      for (Material& m : list) {
+        for (TextureSlot* slot : {&m.primary, &m.secondary}) {
+          SourcePosition& p = slot->texture.file_position;
+          if (!slot->texture.file) continue;
+          const Location loc = locator.at(p.offset);
+          p.line = loc.line;
+          p.column = loc.column;
+        }
+        if (m.sub_materials) self(self, *m.sub_materials);
+      }
+    };
+    walk(walk, doc_.materials);
   }
 
   void detect_line_end() {
@@ -689,7 +714,10 @@ private:
       TagPeek t = peek_tag();
       switch (t.tag) {
       case Tag::FileName:
-        if (field(tex.file, t, kTexFile)) tex.file = expect_rest_of_line();
+        if (field(tex.file, t, kTexFile)) {
+          tex.file_position.offset = c_.offset_of(t.begin);
+          tex.file = expect_rest_of_line();
+        }
         continue;
       case Tag::Filtering:
         if (field(tex.filtering, t, kTexFiltering)) tex.filtering = expect_rest_of_line();

@@ -11,11 +11,11 @@
 #include "test_paths.h"
 
 #include "core_filters.h"
-#include "host/filter_json.h"
-#include "host/pipeline.h"
-#include "host/plugin_loader.h"
-#include "host/progress_bar.h"
-#include "host/run.h"
+#include <aam/host/filter_json.h>
+#include <aam/host/pipeline.h>
+#include <aam/host/plugin_loader.h>
+#include "progress_bar.h"
+#include <aam/host/run.h>
 
 #include <aam/aamio.h>
 #include <aam/filter.h>
@@ -34,6 +34,7 @@
 namespace fs = std::filesystem;
 using namespace aam;
 using namespace aam::host;
+using aam::cli::ProgressBar;
 
 namespace {
 
@@ -542,13 +543,13 @@ TEST_F(Pipelines, StructureErrorsNameTheKey) {
   EXPECT_EQ(message_of(R"({"schema": "aamopt-pipeline/2", "steps": []})"),
             "schema \"aamopt-pipeline/2\" is not supported; this aamopt reads \"aamopt-pipeline/1\"");
   EXPECT_EQ(message_of(R"({"schema": "aamopt-pipeline/1", "stpes": []})"),
-            "unknown key 'stpes' (expected schema, description, steps, output)");
+            "unknown key 'stpes' (expected schema, description, steps, lod, output)");
   EXPECT_EQ(message_of(R"({"schema": "aamopt-pipeline/1"})"),
             "missing \"steps\": [{\"filter\": ID, \"params\": {...}}, ...]");
   EXPECT_EQ(message_of(R"({"schema": "aamopt-pipeline/1", "steps": {}})"),
             "steps: expected an array, got object");
   EXPECT_EQ(message_of(R"({"schema": "aamopt-pipeline/1", "steps": []})"),
-            "steps: empty (a pipeline runs at least one filter)");
+            "steps: empty (a pipeline runs at least one filter, or has an LOD chain)");
   EXPECT_EQ(message_of(R"({"schema": "aamopt-pipeline/1", "description": 3, "steps": []})"),
             "description: expected a string, got number");
   EXPECT_EQ(message_of(one_step(R"("test_fail")")),

@@ -1134,7 +1134,7 @@ TEST(Simplify, MaxErrorLimitsTheReportedError) {
   for (double max_error : {0.0005, 0.002, 0.01}) {
     SCOPED_TRACE("max_error " + std::to_string(max_error));
     Document doc = one_object_doc(sphere_object(50, 51, 0.0));
-    const double diagonal = filters::document_diagonal(doc);
+    const double diagonal = aam::document_diagonal(doc);
     SimplifyOptions options;
     options.ratio = 0;
     options.max_error = max_error;

@@ -8,7 +8,7 @@ function(aam_test_plugin name dir)
   add_library(aamopt_filter_${name} MODULE ${ARGN})
   set_target_properties(aamopt_filter_${name} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-plugins/${dir})
-  target_link_libraries(aamopt_filter_${name} PRIVATE aamio aam_warnings)
+  target_link_libraries(aamopt_filter_${name} PRIVATE aamio_filter aam_warnings)
   target_link_options(aamopt_filter_${name} PRIVATE -Wl,--no-undefined)
 endfunction()
 

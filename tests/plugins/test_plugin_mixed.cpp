@@ -32,19 +32,21 @@ ParamSpec float_param(std::string name, double def, double min, double max) {
 }
 
 const Described kOk{
-    {"mixed_ok", "OK", "Does nothing.", FilterCategory::Measure, {float_param("x", 1, 0, 2)}}};
+    {"mixed_ok", "OK", "Does nothing.", FilterCategory::Measure, {float_param("x", 1, 0, 2)}, {}}};
 const Described kBadId{
-    {"Mixed Bad", "Bad id", "Has an id with capitals and a space.", FilterCategory::Measure, {}}};
+    {"Mixed Bad", "Bad id", "Has an id with capitals and a space.", FilterCategory::Measure, {}, {}}};
 const Described kBadDefault{{"mixed_bad_default",
                              "Bad default",
                              "Its default is out of range.",
                              FilterCategory::Measure,
-                             {float_param("x", 5, 0, 2)}}};
+                             {float_param("x", 5, 0, 2)},
+                             {}}};
 const Described kTwice{{"mixed_twice",
                         "Twice",
                         "Declares x twice.",
                         FilterCategory::Measure,
-                        {float_param("x", 1, 0, 2), float_param("x", 1, 0, 2)}}};
+                        {float_param("x", 1, 0, 2), float_param("x", 1, 0, 2)},
+                        {}}};
 
 } // namespace
 

@@ -1,8 +1,10 @@
 // aamio — read and write AAM files (text and binary encodings).
 //
 // The one header most users include. The model is in document.h, the
-// diagnostics in diagnostics.h; the OpenMesh bridge is in openmesh.h (a
-// separate library, aamio::openmesh, so the core needs no OpenMesh).
+// diagnostics in diagnostics.h, questions about a document (boxes, UV
+// layers, textures) in queries.h; the OpenMesh bridge and the other mesh
+// formats are in openmesh.h and mesh_files.h (a separate library,
+// aamio::interop, so the core needs no OpenMesh).
 //
 // Errors on input never throw and never abort: they come back as
 // Diagnostics naming file, line and column. The library never prints.
@@ -10,7 +12,9 @@
 
 #include <aam/diagnostics.h>
 #include <aam/document.h>
+#include <aam/queries.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -101,6 +105,31 @@ Status write_bytes_atomic(const std::string& path, std::string_view bytes);
 Status write_temporary(const std::string& path, std::string_view bytes, std::string* temporary);
 /// Renames a temporary from write_temporary onto `path`; removes it on failure.
 Status rename_temporary(const std::string& temporary, const std::string& path);
+
+/// One file of write_files_atomic: its path and its bytes (which must stay
+/// alive during the call).
+struct FileToWrite {
+  std::string path;
+  std::string_view bytes;
+};
+
+/// Writes files that must appear together (the levels of an LOD chain):
+/// every temporary first (write_temporary), then `proceed` is asked, when
+/// given (false discards every temporary and returns Cancelled: a Ctrl-C
+/// that arrived meanwhile), then each is renamed onto its path in order. A
+/// failed write leaves none of the files, not the first few; no temporary
+/// is ever left behind. `failed`, when not null, gets the index of the file
+/// an I/O error concerns.
+Status write_files_atomic(const std::vector<FileToWrite>& files, const std::function<bool()>& proceed = {},
+                          size_t* failed = nullptr);
+
+/// The file a texture name (as written after FN:) stands for, looked up
+/// relative to `directory` (the AAM file's directory; "" = the current one),
+/// or nothing when it does not exist. XVR runs on Windows, so names compare
+/// without case (`TEXTURE.BMP` finds `texture.bmp`) and backslashes separate
+/// directories; a name whose directory part does not resolve (`C:\maps\x.jpg`)
+/// is also looked for as its bare file name in `directory`.
+std::optional<std::string> find_texture(const std::string& directory, const std::string& name);
 
 const char* header_tag(Header header);               ///< "AAM_MESH", ... ("" for None)
 const char* animation_mode_name(AnimationMode mode); ///< "None", "Full", "Keyframe"

@@ -56,10 +56,20 @@ struct ExtraLine {
   std::string text;
 };
 
+/// Where a field was read from: line and column from 1 (counted as
+/// Diagnostic counts them) and the byte offset; all 0 when it was not read
+/// from a file. Not content: documents compare equal whatever it holds.
+struct SourcePosition {
+  uint32_t line = 0;
+  uint32_t column = 0;
+  uint64_t offset = 0;
+};
+
 /// A texture block (after `Tx: Y` or `TS: Y`). Every field is optional
 /// because files omit some (`Ch:` appears only for secondary maps).
 struct Texture {
   std::optional<std::string> file;                ///< FN: image file name (may contain spaces)
+  SourcePosition file_position;                   ///< of the FN: tag, when read from a file
   std::optional<std::string> filtering;           ///< Fi: e.g. PYRAMIDAL (ignored by XVR, kept)
   std::optional<int32_t> channel;                 ///< Ch: 3ds Max map channel (5 = self-illumination)
   std::optional<float> intensity;                 ///< In:

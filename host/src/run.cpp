@@ -1,0 +1,106 @@
+// The step runner and the SIGINT flag (see run.h).
+#include <aam/host/run.h>
+
+#include <csignal>
+#include <exception>
+
+namespace aam::host {
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void on_sigint(int) {
+  g_interrupted = 1;
+}
+
+/// The Progress a filter sees: forwards to the observer and turns a
+/// cancellation from either source into `false`.
+class StepProgress : public Progress {
+public:
+  explicit StepProgress(RunObserver* observer) : observer_(observer) {}
+  bool update(double fraction) override {
+    if (cancelled_) return false;
+    if (observer_ && !observer_->step_progress(fraction)) cancelled_ = true;
+    if (interrupt_requested()) cancelled_ = true;
+    return !cancelled_;
+  }
+  bool cancelled() const { return cancelled_ || interrupt_requested(); }
+
+private:
+  RunObserver* observer_;
+  bool cancelled_ = false;
+};
+
+/// `message` with the filter id in front, unless it starts with it already
+/// (the convention for filter messages).
+std::string with_id(const std::string& id, const std::string& message) {
+  if (message.empty()) return id + ": failed without a message";
+  if (message.compare(0, id.size() + 2, id + ": ") == 0) return message;
+  return id + ": " + message;
+}
+
+} // namespace
+
+RunResult run_steps(Document& doc, const std::vector<Step>& steps, RunObserver* observer) {
+  RunResult run;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const Step& step = steps[i];
+    const std::string& id = step.info().id;
+    if (interrupt_requested()) {
+      run.status = Status::cancelled(id + ": cancelled before it started");
+      return run;
+    }
+    if (observer) observer->step_started(i, steps.size(), step);
+    StepProgress progress(observer);
+    FilterResult result;
+    try {
+      result = step.filter->apply(doc, step.params, progress);
+    } catch (const std::exception& e) {
+      // note: a filter must report failures in its Status; an exception is
+      // a bug, and the document may be half changed: never written.
+      result = FilterResult{};
+      result.status = Status::invalid(id + ": internal error (the filter threw): " + e.what());
+    } catch (...) {
+      result = FilterResult{};
+      result.status = Status::invalid(id + ": internal error (the filter threw a non-standard exception)");
+    }
+    if (result.status.ok() && progress.cancelled())
+      result.status = Status::cancelled(id + ": cancelled (the step finished, its result is not written)");
+    if (result.status.ok()) {
+      if (std::string problem = check_document(doc); !problem.empty())
+        result.status =
+            Status::invalid(id + ": internal error: the filter left the document invalid (" + problem + ")");
+    }
+    if (!result.status.ok()) result.status.message = with_id(id, result.status.message);
+    if (observer) observer->step_finished(i, steps.size(), step, result);
+    run.steps.push_back(StepRun{id, step.plugin, step.params, result});
+    if (!result.status.ok()) {
+      run.status = result.status;
+      return run;
+    }
+  }
+  return run;
+}
+
+void install_interrupt_handler() {
+  struct sigaction action {};
+  action.sa_handler = on_sigint;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+}
+
+bool interrupt_requested() {
+  return g_interrupted != 0;
+}
+
+void request_interrupt() {
+  g_interrupted = 1;
+}
+
+void clear_interrupt() {
+  g_interrupted = 0;
+}
+
+} // namespace aam::host

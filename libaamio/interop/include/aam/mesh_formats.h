@@ -1,0 +1,38 @@
+// aamio interop — the mesh file formats aamio reads and writes, chosen by a
+// file's extension, and what each keeps of an AAM document.
+#pragma once
+
+#include <aam/document.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aam {
+
+/// AAM is read and written by libaamio itself; the others by
+/// aamio::interop (mesh_files.h).
+enum class Format { Aam, Obj, Ply, Off, Stl };
+
+/// The format named by the extension of `path` (case-insensitive: `.AAM`
+/// is AAM), or nothing for an unknown or missing extension.
+std::optional<Format> format_from_path(const std::string& path);
+
+const char* format_name(Format format); ///< "AAM", "OBJ", "PLY", "OFF", "STL"
+const char* format_key(Format format);  ///< "aam", "obj", "ply", "off", "stl" (JSON reports)
+
+/// "an .aam, .obj, .ply, .off or .stl extension (any case)": for messages.
+const char* known_extensions();
+
+/// True when the format has a binary encoding that can be written (AAM, PLY, STL).
+bool format_has_binary(Format format);
+
+/// True when the format can store normals (OBJ per corner, PLY per vertex).
+bool format_has_normals(Format format);
+
+/// What writing `doc` as `format` drops, naming only what `doc` actually
+/// has, e.g. {"2 materials", "smoothing groups"}. Empty for AAM (nothing is
+/// lost) and when the document has nothing the format lacks.
+std::vector<std::string> conversion_losses(const Document& doc, Format format);
+
+} // namespace aam
