@@ -9,6 +9,8 @@ endif()
 
 add_executable(bench_parse bench_parse.cpp)
 target_link_libraries(bench_parse PRIVATE aamio aam_testsupport OpenMeshCore aam_warnings)
+# The end-to-end row runs the aamopt process built beside it.
+add_dependencies(bench_parse aamopt)
 
 # bench_filters: weld + normals + split throughput, and reorder beside a
 # direct meshoptimizer call on the same index buffer (see bench/README.md).

@@ -7,7 +7,10 @@
 // Timed: aam::read_memory on each buffer, aam::read_file on the text file,
 // and OpenMesh::IO::read_mesh on the OBJ file (texture coordinates requested),
 // each on one thread, the best of --repeat runs. Documents and meshes are
-// destroyed after the clock stops.
+// destroyed after the clock stops. End to end: the whole `aamopt validate`
+// process on the text file (start, read, parse, texture checks, exit: what a
+// user waits for), timed alternately with the read_file row so that a slow
+// phase of the machine costs both.
 //
 // A small driver rather than Google Benchmark: each measurement is one long
 // run (0.05 to a few seconds) on inputs of 50+ MB that must be built once
@@ -39,12 +42,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <spawn.h>
 #include <string>
+#include <sys/wait.h>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
+
+extern char** environ;
 
 namespace {
 
@@ -61,17 +70,47 @@ struct Options {
   int precision = -1;
   uint32_t seed = 1;
   bool skip_obj = false;
+  bool skip_process = false;
   std::string keep_dir; ///< write the inputs there and keep them
 };
 
+/// The directory of this executable (aamopt is built beside it).
+std::string executable_dir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  return std::filesystem::path(std::string(buf, static_cast<size_t>(n))).parent_path().string();
+}
+
+/// Runs `argv` with stdout and stderr on /dev/null; its exit code (-1 when
+/// it could not start or did not exit normally).
+int run_quietly(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
 void usage() {
   std::puts("usage: bench_parse [--triangles N] [--repeat R] [--obj-repeat R] [--precision P]\n"
-            "                   [--seed S] [--no-obj] [--keep DIR]\n"
+            "                   [--seed S] [--no-obj] [--no-process] [--keep DIR]\n"
             "  --triangles N   mesh size (default 1000000: ~130 MB of text, ~70 MB binary)\n"
             "  --repeat R      timed runs per AAM row, best reported (default 5)\n"
             "  --obj-repeat R  timed runs of the OpenMesh OBJ row (default 3)\n"
             "  --precision P   write the text with P decimals (default: shortest floats)\n"
             "  --no-obj        skip the OpenMesh OBJ row\n"
+            "  --no-process    skip the end-to-end row (the aamopt validate process)\n"
             "  --keep DIR      write mesh.aam, mesh_binary.aam and mesh.obj to DIR and keep them");
 }
 
@@ -92,6 +131,8 @@ bool parse_args(int argc, char** argv, Options& o) {
       o.seed = static_cast<uint32_t>(std::strtoul(v, nullptr, 10));
     else if (a == "--no-obj")
       o.skip_obj = true;
+    else if (a == "--no-process")
+      o.skip_process = true;
     else if (a == "--keep" && (v = value()))
       o.keep_dir = v;
     else {
@@ -165,7 +206,7 @@ struct Row {
 };
 
 void print_row(const Row& r, size_t triangles) {
-  std::printf("%-24s %10.1f %9.4f %9.4f %9.1f %9.2f\n", r.name.c_str(), double(r.bytes) / 1e6, r.time.best,
+  std::printf("%-26s %10.1f %9.4f %9.4f %9.1f %9.2f\n", r.name.c_str(), double(r.bytes) / 1e6, r.time.best,
               r.time.median, double(r.bytes) / 1e6 / r.time.best, double(triangles) / 1e6 / r.time.best);
 }
 
@@ -236,13 +277,37 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   rows.push_back({"AAM text (memory)", text.size(), measure(opt.repeat, time_read(text))});
   rows.push_back({"AAM binary (memory)", binary.size(), measure(opt.repeat, time_read(binary))});
-  rows.push_back({"AAM text (read_file)", text.size(), measure(opt.repeat, [&]() {
-                    auto start = Clock::now();
-                    aam::ReadResult r = aam::read_file(text_path);
-                    double s = seconds_since(start);
-                    if (!r.ok()) std::abort();
-                    return s;
-                  })});
+  // read_file and the validate process, alternately.
+  const std::string aamopt = executable_dir() + "/aamopt";
+  const bool have_aamopt = !opt.skip_process && ::access(aamopt.c_str(), X_OK) == 0;
+  auto time_read_file = [&]() {
+    auto start = Clock::now();
+    aam::ReadResult r = aam::read_file(text_path);
+    double s = seconds_since(start);
+    if (!r.ok()) std::abort();
+    return s;
+  };
+  auto time_validate = [&]() {
+    auto start = Clock::now();
+    const int code = run_quietly({aamopt, "validate", "-q", text_path});
+    double s = seconds_since(start);
+    if (code != 0) {
+      std::fprintf(stderr, "bench_parse: %s validate exited with %d\n", aamopt.c_str(), code);
+      std::exit(1);
+    }
+    return s;
+  };
+  Timing read_file_time, validate_time;
+  if (have_aamopt)
+    std::tie(read_file_time, validate_time) =
+        aam::bench::measure_time_alternating(opt.repeat, time_read_file, time_validate);
+  else
+    read_file_time = measure(opt.repeat, time_read_file);
+  rows.push_back({"AAM text (read_file)", text.size(), read_file_time});
+  if (have_aamopt)
+    rows.push_back({"aamopt validate (process)", text.size(), validate_time});
+  else if (!opt.skip_process)
+    std::printf("note: %s not found: no end-to-end row (build the aamopt target)\n", aamopt.c_str());
 
   size_t obj_bytes = 0;
   if (!opt.skip_obj) {
@@ -273,14 +338,21 @@ int main(int argc, char** argv) {
       std::printf("note: OpenMesh read %zu of %zu faces (it drops faces it cannot add)\n", faces, triangles);
   }
 
-  std::printf("\n%-24s %10s %9s %9s %9s %9s\n", "reader", "MB", "best s", "median s", "MB/s", "Mtri/s");
+  std::printf("\n%-26s %10s %9s %9s %9s %9s\n", "reader", "MB", "best s", "median s", "MB/s", "Mtri/s");
   for (const Row& r : rows)
     print_row(r, triangles);
   std::printf("(MB = 10^6 bytes; best of %d runs", opt.repeat);
   if (!opt.skip_obj) std::printf(", %d for OBJ", opt.obj_repeat);
   std::printf("; one thread)\n");
+  if (have_aamopt) {
+    const double ratio = validate_time.best / read_file_time.best;
+    const double mbs = double(text.size()) / 1e6 / validate_time.best;
+    std::printf("\nend to end: aamopt validate takes %.2fx the time of read_file on the same file "
+                "(goal <= 1.3x: %s); %.0f MB/s (goal >= 400 MB/s: %s)\n",
+                ratio, ratio <= 1.3 ? "met" : "MISSED", mbs, mbs >= 400 ? "met" : "MISSED");
+  }
   if (!opt.skip_obj) {
-    const double obj = rows[3].time.best;
+    const double obj = rows.back().time.best;
     std::printf("\nsame mesh, time ratio OpenMesh OBJ / AAM:  text %.1fx faster,  binary %.1fx faster  "
                 "(text from file %.1fx)\n",
                 obj / rows[0].time.best, obj / rows[1].time.best, obj / rows[2].time.best);

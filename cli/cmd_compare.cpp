@@ -77,7 +77,8 @@ nlohmann::ordered_json side_json(const std::string& path, const Input& in, const
     j["bounding_box"] = nullptr;
   } else {
     auto vec = [](const Vec3& v) {
-      return nlohmann::ordered_json::array({host::json_float(v.x), host::json_float(v.y), host::json_float(v.z)});
+      return nlohmann::ordered_json::array(
+          {host::json_float(v.x), host::json_float(v.y), host::json_float(v.z)});
     };
     j["bounding_box"] = {{"min", vec(s.box_min)}, {"max", vec(s.box_max)}};
   }

@@ -86,14 +86,16 @@ int add_render_normals(Document& doc, Format format) {
   for (std::string_view id : ids) {
     const host::RegisteredFilter* f = loaded.registry.find(id);
     if (!f)
-      return usage(fmt::format("{} output gets normals from the {} filter, which is not loaded (searched: {}); "
-                               "give --no-normals to write it without",
-                               format_name(format), id, searched_directories(loaded)));
+      return usage(
+          fmt::format("{} output gets normals from the {} filter, which is not loaded (searched: {}); "
+                      "give --no-normals to write it without",
+                      format_name(format), id, searched_directories(loaded)));
     steps.push_back(host::default_step(*f));
   }
   if (format == Format::Ply) {
     host::Step& split = steps.back();
-    if (std::string problem = split.params.set(split.info(), core_filters::split::kUv, false); !problem.empty())
+    if (std::string problem = split.params.set(split.info(), core_filters::split::kUv, false);
+        !problem.empty())
       return usage(problem);
     // note: split leaves SKIN: Y objects alone (their weight lines could
     // not follow new vertices); PLY exports no weights, so drop them.

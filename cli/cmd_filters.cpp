@@ -64,8 +64,8 @@ int run_filters(const FiltersOptions& options) {
 Command register_filters(CLI::App& parent) {
   auto options = std::make_shared<FiltersOptions>();
   CLI::App* app = parent.add_subcommand("filters", "List the loaded filters with their parameters.");
-  CLI::Option* json =
-      app->add_flag("--json", options->json, "Print the list as JSON (schema aamopt-filters/1, see docs/cli.md)");
+  CLI::Option* json = app->add_flag("--json", options->json,
+                                    "Print the list as JSON (schema aamopt-filters/1, see docs/cli.md)");
   app->add_flag("--markdown", options->markdown,
                 "Print the filters as Markdown, parameters and outputs in tables (docs/filters.md is this)")
       ->excludes(json);

@@ -1,8 +1,8 @@
 // `aamopt info FILE [--json]`: what an AAM file holds.
 #include "command.h"
 #include "exit_codes.h"
-#include "input.h"
 #include "info_json.h"
+#include "input.h"
 #include "messages.h"
 #include "text.h"
 

@@ -37,8 +37,9 @@ struct OptimizeOptions {
 /// simplify filter with PARAMS (`key=value,...`, as --filter takes them;
 /// ratio and target_triangles are set per level) and `finish` after it.
 /// Returns "" or the problem, naming the option.
-std::string lod_chain(const std::string& ratios, const std::string& params, const host::FilterRegistry& registry,
-                      std::vector<host::Step> finish, host::LodChain* chain) {
+std::string lod_chain(const std::string& ratios, const std::string& params,
+                      const host::FilterRegistry& registry, std::vector<host::Step> finish,
+                      host::LodChain* chain) {
   std::string problem;
   std::optional<std::vector<double>> parsed = host::parse_lod_ratios(ratios, &problem);
   if (!parsed) return "--simplify " + ratios + ": " + problem;
@@ -83,7 +84,8 @@ int run_optimize(const OptimizeOptions& o) {
   std::vector<host::Step> before, after;
   if (!any) {
     // The default recipe; --simplify goes into it after weld.
-    if (!step_of(core::kCleanup, "the default recipe", before) || !step_of(core::kWeld, "the default recipe", before) ||
+    if (!step_of(core::kCleanup, "the default recipe", before) ||
+        !step_of(core::kWeld, "the default recipe", before) ||
         !step_of(core::kReorder, "the default recipe", after))
       return kExitUsage;
   } else {
@@ -108,7 +110,8 @@ int run_optimize(const OptimizeOptions& o) {
   SessionRequest request;
   if (!o.simplify.empty()) {
     host::LodChain chain;
-    if (std::string problem = lod_chain(o.simplify, o.simplify_params, loaded.registry, std::move(after), &chain);
+    if (std::string problem =
+            lod_chain(o.simplify, o.simplify_params, loaded.registry, std::move(after), &chain);
         !problem.empty())
       return usage_error(cmd, problem + searched(core::kSimplify));
     request.plan.lod = std::move(chain);

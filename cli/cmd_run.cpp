@@ -69,19 +69,20 @@ Command register_run(CLI::App& parent) {
   app->add_option("IN", options->in, "Input AAM file (text or binary, any extension)")->required();
   OutputOptions out = add_output_options(app, options->output);
   app->footer(
-      std::string("A pipeline lists filters and their parameters in order, and may say how to write\n"
-                  "the output (README.md, \"Pipelines\"):\n"
-                  "  {\"schema\": \"aamopt-pipeline/1\",\n"
-                  "   \"steps\": [{\"filter\": \"weld\", \"params\": {\"tolerance\": 0.01}},\n"
-                  "             {\"filter\": \"reorder\"}],\n"
-                  "   \"output\": {\"encoding\": \"binary\"}}\n"
-                  "and an LOD chain: \"lod\": {\"ratios\": [0.5, 0.25], \"reduce\": {\"filter\": \"simplify\"},\n"
-                  "\"finish\": [{\"filter\": \"normals\"}]} writes OUT_lod0.aam, OUT_lod1.aam (as optimize\n"
-                  "--simplify does; one ratio writes OUT).\n"
-                  "It is checked whole before IN is read; a pipeline that is not valid (bad JSON, an\n"
-                  "unknown key, filter or parameter, a value of the wrong type or out of range) is a\n"
-                  "usage error (exit 2): it would fail every asset alike. --binary, --text, --eol and\n"
-                  "--precision override the pipeline's \"output\".\n\n") +
+      std::string(
+          "A pipeline lists filters and their parameters in order, and may say how to write\n"
+          "the output (README.md, \"Pipelines\"):\n"
+          "  {\"schema\": \"aamopt-pipeline/1\",\n"
+          "   \"steps\": [{\"filter\": \"weld\", \"params\": {\"tolerance\": 0.01}},\n"
+          "             {\"filter\": \"reorder\"}],\n"
+          "   \"output\": {\"encoding\": \"binary\"}}\n"
+          "and an LOD chain: \"lod\": {\"ratios\": [0.5, 0.25], \"reduce\": {\"filter\": \"simplify\"},\n"
+          "\"finish\": [{\"filter\": \"normals\"}]} writes OUT_lod0.aam, OUT_lod1.aam (as optimize\n"
+          "--simplify does; one ratio writes OUT).\n"
+          "It is checked whole before IN is read; a pipeline that is not valid (bad JSON, an\n"
+          "unknown key, filter or parameter, a value of the wrong type or out of range) is a\n"
+          "usage error (exit 2): it would fail every asset alike. --binary, --text, --eol and\n"
+          "--precision override the pipeline's \"output\".\n\n") +
       session_help() +
       "\nExamples:\n"
       "  aamopt run data/pipelines/render-ready.json scene.aam -o scene-opt.aam\n"

@@ -175,7 +175,8 @@ int exit_code_for(const Status& s) {
 class SessionObserver : public ProgressBar {
 public:
   SessionObserver(bool bar, bool summaries) : ProgressBar(stderr, bar), summaries_(summaries) {}
-  void step_finished(size_t index, size_t count, const host::Step& step, const FilterResult& result) override {
+  void step_finished(size_t index, size_t count, const host::Step& step,
+                     const FilterResult& result) override {
     ProgressBar::step_finished(index, count, step, result);
     if (summaries_ && result.status.ok()) {
       fmt::print("{}{}: {}\n", prefix_, step.info().id, result.summary.empty() ? "done" : result.summary);
@@ -275,7 +276,8 @@ int run_session(const SessionRequest& request) {
 
   const bool report_to_stdout = targets.report == "-";
   const bool summaries = !request.flags.quiet && !report_to_stdout;
-  const std::string not_written = targets.chain ? "nothing was written" : targets.files[0] + " was not written";
+  const std::string not_written =
+      targets.chain ? "nothing was written" : targets.files[0] + " was not written";
   host::install_interrupt_handler();
   SessionObserver observer(!request.flags.quiet && stderr_is_terminal(), summaries);
   host::PlanResult result = host::run_plan(std::move(*loaded.document), request.plan, &observer);
@@ -301,7 +303,9 @@ int run_session(const SessionRequest& request) {
   for (size_t i = 0; i < bytes.size(); ++i)
     files.push_back({targets.files[i], bytes[i]});
   size_t failed = 0;
-  if (Status s = write_files_atomic(files, [] { return !host::interrupt_requested(); }, &failed); !s.ok()) {
+  if (Status s = write_files_atomic(
+          files, [] { return !host::interrupt_requested(); }, &failed);
+      !s.ok()) {
     if (s.code == Status::Code::Cancelled) {
       print_error(in, "cancelled; " + not_written);
       return kExitCancelled;

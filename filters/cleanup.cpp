@@ -323,8 +323,9 @@ namespace {
 
 std::string summary(const CleanupOptions&, const CleanupReport& r) {
   std::string s = "removed " + std::to_string(r.groups_removed) + " empty groups and " +
-                  std::to_string(r.objects_removed) + " empty objects; materials: " +
-                  std::to_string(r.materials_merged) + " merged, " + std::to_string(r.materials_removed) +
+                  std::to_string(r.objects_removed) +
+                  " empty objects; materials: " + std::to_string(r.materials_merged) + " merged, " +
+                  std::to_string(r.materials_removed) +
                   " unused removed; sub-materials: " + std::to_string(r.sub_materials_merged) + " merged, " +
                   std::to_string(r.sub_materials_removed) + " unused removed";
   if (r.empty_objects_kept > 0)
@@ -354,7 +355,8 @@ const Filter& cleanup_filter() {
                 "their number.")
           .flag("match_names", &CleanupOptions::match_names, "Names must match",
                 "Merge materials only if their names are equal too (XVR ignores names).")
-          .flag("remove_unused_materials", &CleanupOptions::remove_unused_materials, "Remove unused materials",
+          .flag("remove_unused_materials", &CleanupOptions::remove_unused_materials,
+                "Remove unused materials",
                 "Drop materials no object uses and sub-materials no group selects."),
       OutputTable<CleanupReport>()
           .count("groups_removed", &CleanupReport::groups_removed, "Groups without triangles removed.")
@@ -363,15 +365,18 @@ const Filter& cleanup_filter() {
                  "Objects without triangles kept (a parent, animation, character data, ...).")
           .count("materials_merged", &CleanupReport::materials_merged,
                  "Top-level materials dropped as identical to an earlier one.")
-          .count("materials_removed", &CleanupReport::materials_removed, "Top-level materials no object used.")
+          .count("materials_removed", &CleanupReport::materials_removed,
+                 "Top-level materials no object used.")
           .count("sub_materials_merged", &CleanupReport::sub_materials_merged,
                  "Sub-materials dropped as identical to another of the same multi-material.")
-          .count("sub_materials_removed", &CleanupReport::sub_materials_removed, "Sub-materials no group selected.")
+          .count("sub_materials_removed", &CleanupReport::sub_materials_removed,
+                 "Sub-materials no group selected.")
           .count("material_ids_changed", &CleanupReport::material_ids_changed, "Objects whose MatID changed.")
           .count("group_ids_changed", &CleanupReport::group_ids_changed, "Groups whose NEWGROUP id changed.")
           .count("object_ids_changed", &CleanupReport::object_ids_changed,
                  "Objects whose Obj: id changed (Par: follows)."),
-      cleanup, summary};
+      cleanup,
+      summary};
   return filter;
 }
 

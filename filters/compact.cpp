@@ -84,12 +84,13 @@ Status compact(Document& doc, const CompactOptions& options, CompactReport* repo
 namespace {
 
 std::string summary(const CompactOptions&, const CompactReport& r) {
-  std::string s = "vertices " + std::to_string(r.vertices_before) + " -> " + std::to_string(r.vertices_after) +
-                  ", texture vertices " + std::to_string(r.tex_coords_before) + " -> " +
-                  std::to_string(r.tex_coords_after) + ", normals " + std::to_string(r.normals_before) + " -> " +
-                  std::to_string(r.normals_after);
+  std::string s = "vertices " + std::to_string(r.vertices_before) + " -> " +
+                  std::to_string(r.vertices_after) + ", texture vertices " +
+                  std::to_string(r.tex_coords_before) + " -> " + std::to_string(r.tex_coords_after) +
+                  ", normals " + std::to_string(r.normals_before) + " -> " + std::to_string(r.normals_after);
   if (r.objects_vertices_kept > 0)
-    s += "; vertex list kept in " + std::to_string(r.objects_vertices_kept) + " object(s) (SKIN: Y or C_List)";
+    s +=
+        "; vertex list kept in " + std::to_string(r.objects_vertices_kept) + " object(s) (SKIN: Y or C_List)";
   return s;
 }
 
@@ -111,7 +112,8 @@ const Filter& compact_filter() {
           .count("vertices_unused", &CompactReport::vertices_unused, "Vertices no triangle uses, dropped.")
           .count("tex_coords_before", &CompactReport::tex_coords_before, "TV_List entries before.")
           .count("tex_coords_after", &CompactReport::tex_coords_after, "TV_List entries after.")
-          .count("tex_coords_merged", &CompactReport::tex_coords_merged, "Texture vertices equal to an earlier one.")
+          .count("tex_coords_merged", &CompactReport::tex_coords_merged,
+                 "Texture vertices equal to an earlier one.")
           .count("tex_coords_unused", &CompactReport::tex_coords_unused, "Texture vertices no triangle uses.")
           .count("normals_before", &CompactReport::normals_before, "Normals before.")
           .count("normals_after", &CompactReport::normals_after, "Normals after.")
@@ -119,7 +121,8 @@ const Filter& compact_filter() {
           .count("normals_unused", &CompactReport::normals_unused, "Normals no triangle uses.")
           .count("objects_vertices_kept", &CompactReport::objects_vertices_kept,
                  "Objects whose vertex list was kept (SKIN: Y, or a C_List not one color per vertex)."),
-      compact, summary};
+      compact,
+      summary};
   return filter;
 }
 

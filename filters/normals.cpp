@@ -562,8 +562,8 @@ std::string summary(const NormalsOptions& options, const NormalsReport& r) {
   const std::string how = r.smoothing_groups
                               ? "smoothing groups"
                               : "crease angle " + param_value_text(ParamValue(options.crease_angle)) + " deg";
-  std::string s = std::to_string(r.normals) + " normals for " + std::to_string(r.corners) + " corners (" + how +
-                  ", " + weighting_name(options.weighting) + "-weighted)";
+  std::string s = std::to_string(r.normals) + " normals for " + std::to_string(r.corners) + " corners (" +
+                  how + ", " + weighting_name(options.weighting) + "-weighted)";
   if (r.degenerate_triangles) s += ", " + std::to_string(r.degenerate_triangles) + " degenerate triangles";
   return s;
 }
@@ -585,21 +585,25 @@ const Filter& normals_filter() {
        "not written to AAM (the format has none): later filters (split) and the exports (OBJ, PLY) "
        "use them."},
       ParamTable<NormalsOptions>()
-          .choice("weighting", &NormalsOptions::weighting, "Weighting",
-                  "How faces are weighted in the average at a vertex: by corner angle (3ds Max) or by face area.",
-                  {{"angle", NormalWeighting::Angle}, {"area", NormalWeighting::Area}})
-          .number("crease_angle", &NormalsOptions::crease_angle, "Crease angle",
-                  "Without SmGEnabled only: faces whose normals differ by at most this many degrees are smoothed "
-                  "together (180 smooths everything).",
-                  0.0, 180.0),
+          .choice(
+              "weighting", &NormalsOptions::weighting, "Weighting",
+              "How faces are weighted in the average at a vertex: by corner angle (3ds Max) or by face area.",
+              {{"angle", NormalWeighting::Angle}, {"area", NormalWeighting::Area}})
+          .number(
+              "crease_angle", &NormalsOptions::crease_angle, "Crease angle",
+              "Without SmGEnabled only: faces whose normals differ by at most this many degrees are smoothed "
+              "together (180 smooths everything).",
+              0.0, 180.0),
       OutputTable<NormalsReport>()
           .count("objects", &NormalsReport::objects, "Objects given normals (every object).")
           .count("corners", &NormalsReport::corners, "Corners given a normal: 3 per triangle.")
           .count("normals", &NormalsReport::normals, "Entries in all objects' normal lists after the run.")
           .count("degenerate_triangles", &NormalsReport::degenerate_triangles,
                  "Zero-area triangles (they took a neighbour's normal).")
-          .computed("mode", "What decided which faces smooth together: smoothing_groups or crease_angle.", mode),
-      normals, summary};
+          .computed("mode", "What decided which faces smooth together: smoothing_groups or crease_angle.",
+                    mode),
+      normals,
+      summary};
   return filter;
 }
 

@@ -384,7 +384,8 @@ std::string summary(const ReorderOptions&, const ReorderReport& r) {
                 r.groups_reordered == 1 ? "" : "s", r.vertices_moved);
   std::string s = line;
   if (r.objects_vertex_order_kept > 0)
-    s += "; vertex order kept in " + std::to_string(r.objects_vertex_order_kept) + " object(s) (SKIN: Y or C_List)";
+    s += "; vertex order kept in " + std::to_string(r.objects_vertex_order_kept) +
+         " object(s) (SKIN: Y or C_List)";
   return s;
 }
 
@@ -404,10 +405,11 @@ const Filter& reorder_filter() {
                 "Reorder the triangles inside each group for the vertex cache.")
           .flag("vertices", &ReorderOptions::vertices, "Reorder vertices",
                 "Renumber vertices, texture vertices and normals in order of first use.")
-          .integer("cache_size", &ReorderOptions::cache_size, "Cache size",
-                   "Entries of the FIFO vertex cache that measures the ACMR and decides whether a new order is "
-                   "kept.",
-                   3, 256),
+          .integer(
+              "cache_size", &ReorderOptions::cache_size, "Cache size",
+              "Entries of the FIFO vertex cache that measures the ACMR and decides whether a new order is "
+              "kept.",
+              3, 256),
       OutputTable<ReorderReport>()
           .number("acmr_before", &ReorderReport::acmr_before,
                   "Vertices transformed per triangle before, in a FIFO of cache_size entries.")
@@ -415,12 +417,15 @@ const Filter& reorder_filter() {
           .count("cache_size", &ReorderReport::cache_size, "The FIFO size measured with.")
           .count("triangles", &ReorderReport::triangles, "Triangles over all groups.")
           .count("groups_reordered", &ReorderReport::groups_reordered, "Groups whose triangle order changed.")
-          .count("groups_kept", &ReorderReport::groups_kept, "Non-trivial groups the optimizer did not improve.")
+          .count("groups_kept", &ReorderReport::groups_kept,
+                 "Non-trivial groups the optimizer did not improve.")
           .count("vertices_moved", &ReorderReport::vertices_moved, "Vertices whose index changed.")
-          .count("tex_coords_moved", &ReorderReport::tex_coords_moved, "Texture vertices whose index changed.")
+          .count("tex_coords_moved", &ReorderReport::tex_coords_moved,
+                 "Texture vertices whose index changed.")
           .count("objects_vertex_order_kept", &ReorderReport::objects_vertex_order_kept,
                  "Objects whose vertex order was kept (SKIN: Y, or a C_List not one color per vertex)."),
-      reorder, summary};
+      reorder,
+      summary};
   return filter;
 }
 

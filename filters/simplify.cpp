@@ -36,13 +36,13 @@
 //   bits. Normals no longer match the triangles and are cleared.
 #include "simplify.h"
 
-#include <aam/hash.h>
 #include "common/merge.h"
 #include "common/remap.h"
 #include "core_filters.h"
+#include "simplify/simplify_core.h"
 #include <aam/core_filter_names.h>
 #include <aam/filter_binding.h>
-#include "simplify/simplify_core.h"
+#include <aam/hash.h>
 
 #include <aam/aamio.h>
 
@@ -376,7 +376,8 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
   if (!(options.uv_weight >= 0.0) || !(options.lightmap_weight >= 0.0) || !std::isfinite(options.uv_weight) ||
       !std::isfinite(options.lightmap_weight))
     return Status::invalid("simplify: uv_weight and lightmap_weight must be finite and >= 0");
-  if (std::string problem = stop_rule(options); !problem.empty()) return Status::invalid("simplify: " + problem);
+  if (std::string problem = stop_rule(options); !problem.empty())
+    return Status::invalid("simplify: " + problem);
   const std::string problem = check_document(doc);
   if (!problem.empty()) return Status::invalid("simplify: " + problem);
 
@@ -483,7 +484,8 @@ std::string summary(const SimplifyOptions&, const SimplifyReport& r) {
                   std::to_string(r.locked_vertices) + " locked";
   if (r.objects_skipped > 0)
     s += "; " + std::to_string(r.objects_skipped) + " object(s) unchanged (SKIN: Y or C_List)";
-  if (r.degenerate_triangles > 0) s += "; " + std::to_string(r.degenerate_triangles) + " degenerate triangles dropped";
+  if (r.degenerate_triangles > 0)
+    s += "; " + std::to_string(r.degenerate_triangles) + " degenerate triangles dropped";
   if (r.normals_dropped > 0) s += "; normals cleared (run normals after)";
   return s;
 }
@@ -498,12 +500,12 @@ const Filter& simplify_filter() {
   static const FilterBinding<SimplifyOptions, SimplifyReport> filter{
       {core_filters::kSimplify, "Simplify (quadric edge collapse)", FilterCategory::Remeshing,
        "Reduces the triangle count by quadric edge collapse with optimal vertex placement, keeping what XVR "
-      "renders: UV seams of both layers, smoothing-group borders, group (sub-material) borders and open "
-      "borders are feature lines whose vertices move only along them; no triangle flips and the mesh stays "
-      "manifold where it was. Full animation is simplified once for all frames (errors summed), so every "
-      "frame keeps the same topology; characters are simplified per object in their own frames. By default "
-      "the targets apply to the scene total with one error order for all objects. Stops at the first of "
-      "ratio, target_triangles and max_error. Normals are cleared (run normals after)."},
+       "renders: UV seams of both layers, smoothing-group borders, group (sub-material) borders and open "
+       "borders are feature lines whose vertices move only along them; no triangle flips and the mesh stays "
+       "manifold where it was. Full animation is simplified once for all frames (errors summed), so every "
+       "frame keeps the same topology; characters are simplified per object in their own frames. By default "
+       "the targets apply to the scene total with one error order for all objects. Stops at the first of "
+       "ratio, target_triangles and max_error. Normals are cleared (run normals after)."},
       ParamTable<SimplifyOptions>()
           .number(kRatioParam, &SimplifyOptions::ratio, "Ratio",
                   "Fraction of the triangles to keep (0..1; 0: no ratio target).", 0, 1)
@@ -520,27 +522,32 @@ const Filter& simplify_filter() {
                   "whatever the weight).",
                   0, 1e6)
           .number("lightmap_weight", &SimplifyOptions::lightmap_weight, "Lightmap UV weight",
-                  "Weight of texture layer 1 (the lightmap layer) in the error, per UV unit against the diagonal.",
+                  "Weight of texture layer 1 (the lightmap layer) in the error, per UV unit against the "
+                  "diagonal.",
                   0, 1e6)
           .flag("keep_smoothing", &SimplifyOptions::keep_smoothing, "Keep smoothing borders",
                 "Treat smoothing-group borders (and the edges of flat mask-0 faces not coplanar with their "
                 "neighbour) as feature lines (with SmGEnabled).")
-          .choice("scope", &SimplifyOptions::scope, "Scope",
-                  "scene: the targets apply to the scene total, one error order for all objects; object: each "
-                  "object on its own.",
-                  {{"scene", SimplifyScope::Scene}, {"object", SimplifyScope::Object}})
+          .choice(
+              "scope", &SimplifyOptions::scope, "Scope",
+              "scene: the targets apply to the scene total, one error order for all objects; object: each "
+              "object on its own.",
+              {{"scene", SimplifyScope::Scene}, {"object", SimplifyScope::Object}})
           .rule(stop_rule),
       OutputTable<SimplifyReport>()
-          .count("triangles_before", &SimplifyReport::triangles_before, "Triangles of the whole document before.")
-          .count("triangles_after", &SimplifyReport::triangles_after, "Triangles of the whole document after.")
+          .count("triangles_before", &SimplifyReport::triangles_before,
+                 "Triangles of the whole document before.")
+          .count("triangles_after", &SimplifyReport::triangles_after,
+                 "Triangles of the whole document after.")
           .count("target", &SimplifyReport::target, "The triangle target for the objects simplified.")
           .number("error", &SimplifyReport::error,
                   "The largest geometric collapse error, a fraction of the diagonal (an estimate; aamopt "
                   "compare measures).")
           .computed("error_distance", "error times the diagonal: the same as a distance.", error_distance)
-          .number("quadric_error", &SimplifyReport::quadric_error,
-                  "The largest quadric error (planes and weighted UV terms), which ranks the collapses and which "
-                  "max_error limits.")
+          .number(
+              "quadric_error", &SimplifyReport::quadric_error,
+              "The largest quadric error (planes and weighted UV terms), which ranks the collapses and which "
+              "max_error limits.")
           .count("vertices_before", &SimplifyReport::vertices_before, "V_List entries before.")
           .count("vertices_after", &SimplifyReport::vertices_after, "V_List entries after.")
           .count("tex_coords_before", &SimplifyReport::tex_coords_before, "TV_List entries before.")
@@ -556,7 +563,8 @@ const Filter& simplify_filter() {
                  "Objects whose normals were cleared (run normals after).")
           .count("degenerate_triangles", &SimplifyReport::degenerate_triangles,
                  "Dropped: two corners at one position in every frame."),
-      simplify, summary};
+      simplify,
+      summary};
   return filter;
 }
 

@@ -251,9 +251,9 @@ std::string objects(size_t n) {
 }
 
 std::string summary(const SplitOptions&, const SplitReport& r) {
-  std::string s = std::to_string(r.vertices_before) + " -> " + std::to_string(r.vertices_after) + " vertices, " +
-                  std::to_string(r.tex_coords_before) + " -> " + std::to_string(r.tex_coords_after) +
-                  " texture vertices";
+  std::string s = std::to_string(r.vertices_before) + " -> " + std::to_string(r.vertices_after) +
+                  " vertices, " + std::to_string(r.tex_coords_before) + " -> " +
+                  std::to_string(r.tex_coords_after) + " texture vertices";
   if (r.two_layer_objects) s += ", " + objects(r.two_layer_objects) + " with two UV layers";
   if (r.objects_skipped) s += ", " + objects(r.objects_skipped) + " skipped (SKIN: Y)";
   return s;
@@ -270,9 +270,10 @@ const Filter& split_filter() {
        "layer 0 at TV[0..V) and layer 1 at TV[V..2V) (layer-1 TI: = I: + V), since one TV_List "
        "cannot hold both at the same index. Normals (from the normals filter) become one per vertex. "
        "Unused vertices are dropped; objects with SKIN: Y are skipped. The inverse is compact."},
-      ParamTable<SplitOptions>().flag(core_filters::split::kUv, &SplitOptions::uv, "Split by UVs",
-                                      "Split by the UV layers and write the pre-split texture layout; false "
-                                      "splits by position and normal only and keeps TV_List and TI: as they are."),
+      ParamTable<SplitOptions>().flag(
+          core_filters::split::kUv, &SplitOptions::uv, "Split by UVs",
+          "Split by the UV layers and write the pre-split texture layout; false "
+          "splits by position and normal only and keeps TV_List and TI: as they are."),
       OutputTable<SplitReport>()
           .count("vertices_before", &SplitReport::vertices_before, "V_List entries before, all objects.")
           .count("vertices_after", &SplitReport::vertices_after, "V_List entries after.")
@@ -282,7 +283,8 @@ const Filter& split_filter() {
           .count("objects_skipped", &SplitReport::objects_skipped, "Objects left alone: SKIN: Y.")
           .count("two_layer_objects", &SplitReport::two_layer_objects,
                  "Objects using both UV layers (TV_List twice as long as V_List)."),
-      split, summary};
+      split,
+      summary};
   return filter;
 }
 

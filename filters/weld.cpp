@@ -427,13 +427,15 @@ namespace {
 std::string summary(const WeldOptions& options, const WeldReport& r) {
   std::string s = "merged " + std::to_string(r.vertices_merged) + " vertices and " +
                   std::to_string(r.tex_coords_merged) + " texture vertices; dropped " +
-                  std::to_string(r.vertices_unused) + " unused vertices, " + std::to_string(r.tex_coords_unused) +
-                  " unused texture vertices, " + std::to_string(r.triangles_repeated_index + r.triangles_zero_area) +
-                  " degenerate triangles (" + std::to_string(r.triangles_repeated_index) + " repeated index, " +
-                  std::to_string(r.triangles_zero_area) + " zero area)";
+                  std::to_string(r.vertices_unused) + " unused vertices, " +
+                  std::to_string(r.tex_coords_unused) + " unused texture vertices, " +
+                  std::to_string(r.triangles_repeated_index + r.triangles_zero_area) +
+                  " degenerate triangles (" + std::to_string(r.triangles_repeated_index) +
+                  " repeated index, " + std::to_string(r.triangles_zero_area) + " zero area)";
   if (options.tolerance > 0) s += "; tolerance " + number(r.tolerance_distance);
   if (r.objects_vertices_kept > 0)
-    s += "; vertex list kept in " + std::to_string(r.objects_vertices_kept) + " object(s) (SKIN: Y or C_List)";
+    s +=
+        "; vertex list kept in " + std::to_string(r.objects_vertices_kept) + " object(s) (SKIN: Y or C_List)";
   return s;
 }
 
@@ -464,12 +466,14 @@ const Filter& weld_filter() {
           .count("vertices_before", &WeldReport::vertices_before, "V_List entries before, all objects.")
           .count("vertices_after", &WeldReport::vertices_after, "V_List entries after.")
           .count("vertices_merged", &WeldReport::vertices_merged, "Vertices that joined a representative.")
-          .count("vertices_unused", &WeldReport::vertices_unused, "Other vertices dropped: no kept triangle uses them.")
+          .count("vertices_unused", &WeldReport::vertices_unused,
+                 "Other vertices dropped: no kept triangle uses them.")
           .count("tex_coords_before", &WeldReport::tex_coords_before, "TV_List entries before.")
           .count("tex_coords_after", &WeldReport::tex_coords_after, "TV_List entries after.")
           .count("tex_coords_merged", &WeldReport::tex_coords_merged,
                  "Texture vertices equal to a lower-index used one.")
-          .count("tex_coords_unused", &WeldReport::tex_coords_unused, "Texture vertices no kept triangle uses.")
+          .count("tex_coords_unused", &WeldReport::tex_coords_unused,
+                 "Texture vertices no kept triangle uses.")
           .count("normals_unused", &WeldReport::normals_unused, "Normals only dropped triangles used.")
           .count("triangles_before", &WeldReport::triangles_before, "Triangles before.")
           .count("triangles_after", &WeldReport::triangles_after, "Triangles after.")
@@ -479,7 +483,8 @@ const Filter& weld_filter() {
                  "Dropped: three distinct vertices, collinear in every frame.")
           .count("objects_vertices_kept", &WeldReport::objects_vertices_kept,
                  "Objects whose vertex list was kept (SKIN: Y, or a C_List not one color per vertex)."),
-      weld, summary};
+      weld,
+      summary};
   return filter;
 }
 

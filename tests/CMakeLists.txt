@@ -25,6 +25,7 @@ aam_test(test_roundtrip_generated SOURCES test_roundtrip_generated.cpp LIBS aami
 aam_test(test_spec_examples SOURCES test_spec_examples.cpp LIBS aamio)
 aam_test(test_real_files SOURCES test_real_files.cpp LIBS aamio)
 aam_test(test_data_files SOURCES test_data_files.cpp LIBS aamio)
+aam_test(test_queries SOURCES test_queries.cpp LIBS aamio)
 aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_interop)
 aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_interop)
 aam_test(test_cli SOURCES test_cli.cpp LIBS aamio nlohmann_json::nlohmann_json)
@@ -37,6 +38,7 @@ foreach(t weld compact cleanup normals split reorder filter_invariants simplify)
   aam_test(test_${t} SOURCES filters/test_${t}.cpp LIBS aam_filters)
 endforeach()
 aam_test(test_filter_host SOURCES filters/test_filter_host.cpp LIBS aam_host aam_filters aam_cli)
+aam_test(test_filter_binding SOURCES filters/test_filter_binding.cpp LIBS aam_host aam_filters)
 add_dependencies(test_filter_host aam_test_plugins aamopt_filter_core)
 target_compile_definitions(test_filter_host PRIVATE AAM_TEST_PLUGIN_DIR="${AAM_TEST_PLUGIN_DIR}")
 # The CLI tests load the test plugins too (AAMOPT_PLUGIN_PATH) and need the
@@ -53,3 +55,14 @@ set_tests_properties(example_plugin PROPERTIES LABELS example_plugin TIMEOUT 300
 
 # Surface distances and UV stretch (measure/, CGAL inside).
 aam_test(test_measure SOURCES test_measure.cpp LIBS aam_measure)
+
+# The include rules of docs/architecture.md, on every source file.
+add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
+set_tests_properties(layers PROPERTIES LABELS layers)
+
+# docs/filters.md is `aamopt filters --markdown`: generated from the filters'
+# binding tables, so the documentation cannot drift from the code.
+add_test(NAME filters_doc COMMAND ${CMAKE_COMMAND} -DAAMOPT=$<TARGET_FILE:aamopt>
+  -DDOC=${PROJECT_SOURCE_DIR}/docs/filters.md -P ${CMAKE_CURRENT_SOURCE_DIR}/filters_doc_test.cmake)
+set_tests_properties(filters_doc PROPERTIES LABELS filters_doc)

@@ -29,7 +29,7 @@ function(run_step what)
 endfunction()
 
 run_step("install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-foreach(f include/aam/filter.h include/aam/aamio.h include/aam/document.h bin/aamopt)
+foreach(f include/aam/filter.h include/aam/filter_binding.h include/aam/aamio.h include/aam/document.h bin/aamopt)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "the install has no ${f}")
   endif()

@@ -2212,6 +2212,91 @@ TEST(CliLod, UsageErrorsWriteNothing) {
   EXPECT_EQ(entries_in(dir.path()), 1u) << "only the input";
 }
 
+TEST(CliLod, APipelineChainWritesWhatOptimizeSimplifyWrites) {
+  // The same plan written two ways, a pipeline file's "lod" and optimize's
+  // flags, must give the same bytes: one host plan runs both.
+  TempDir dir;
+  std::string in = dir / "bump.aam", pipeline = dir / "lod.json";
+  write_file(in, bump_aam(20));
+  write_file(pipeline, R"({"schema": "aamopt-pipeline/1",
+    "steps": [{"filter": "weld"}],
+    "lod": {"ratios": [0.5, 0.25], "reduce": {"filter": "simplify", "params": {"keep_smoothing": true}},
+            "finish": [{"filter": "normals"}, {"filter": "reorder"}]}})");
+  Outcome a = run({"run", pipeline, in, "-o", dir / "a.aam", "--json", dir / "a.json"}, kCoreOnly);
+  ASSERT_EQ(a.code, 0) << describe(a);
+  Outcome b =
+      run({"optimize", in, "-o", dir / "b.aam", "--weld", "--simplify", "0.5,0.25", "--simplify-params",
+           "keep_smoothing=true", "--normals", "--reorder", "--json", dir / "b.json"},
+          kCoreOnly);
+  ASSERT_EQ(b.code, 0) << describe(b);
+  for (const char* level : {"_lod0.aam", "_lod1.aam"}) {
+    ASSERT_TRUE(fs::exists(dir / (std::string("a") + level)));
+    EXPECT_EQ(read_file(dir / (std::string("a") + level)), read_file(dir / (std::string("b") + level)))
+        << level;
+  }
+  json ja = read_json(dir / "a.json"), jb = read_json(dir / "b.json");
+  EXPECT_EQ(ja["command"], "run");
+  ASSERT_EQ(ja["levels"].size(), 2u);
+  EXPECT_EQ(step_ids(ja), (std::vector<std::string>{"weld"}));
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(step_ids(ja["levels"][i]), (std::vector<std::string>{"simplify", "normals", "reorder"}));
+    EXPECT_EQ(ja["levels"][i]["steps"], jb["levels"][i]["steps"]);
+  }
+}
+
+TEST(CliLod, BadPipelineChainsAreUsageErrorsNamingTheKey) {
+  TempDir dir;
+  std::string in = dir / "bump.aam";
+  write_file(in, bump_aam(4));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"("lod": {"ratios": [0.5, 0.7], "reduce": {"filter": "simplify"}})",
+       "lod: ratios: ratios must decrease"},
+      {R"("lod": {"ratios": [], "reduce": {"filter": "simplify"}})", "lod: ratios: no ratios"},
+      {R"("lod": {"ratios": [0.5]})", "lod: missing \"reduce\""},
+      {R"("lod": {"ratios": [0.5], "reduce": {"filter": "weld"}})", "lod: reduce: weld: has neither a"},
+      {R"("lod": {"ratios": [0.5], "reduce": {"filter": "simplify", "params": {"ratio": 0.2}}})",
+       "lod: reduce: simplify: ratio is set per level"},
+      {R"("lod": {"ratios": [0.5], "reduce": {"filter": "simplify"}, "finsh": []})",
+       "lod: unknown key 'finsh'"},
+      {R"("lod": {"ratios": [0.5], "reduce": {"filter": "simplify"}, "finish": [{"filter": "nosuch"}]})",
+       "lod: finish[0]: no filter 'nosuch'"},
+  };
+  for (const auto& [lod, message] : cases) {
+    SCOPED_TRACE(lod);
+    write_file(dir / "p.json",
+               R"({"schema": "aamopt-pipeline/1", "steps": [{"filter": "weld"}], )" + lod + "}");
+    Outcome r = run({"run", dir / "p.json", in, "-o", dir / "o.aam"}, kCoreOnly);
+    EXPECT_EQ(r.code, 2) << describe(r);
+    ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(entries_in(dir.path()), 2u) << "IN and the pipeline only";
+}
+
+TEST(CliParams, ParametersThatCannotWorkTogetherAreAUsageErrorBeforeAnyFileIsRead) {
+  // simplify with every target 0 would stop nowhere: refused when the step
+  // is set up (exit 2), not per asset (exit 1) -- IN does not even exist.
+  TempDir dir;
+  const std::string missing = dir / "no-such-input.aam";
+  Outcome r = run({"optimize", missing, "-o", dir / "o.aam", "--filter", "simplify:ratio=0"}, kCoreOnly);
+  EXPECT_EQ(r.code, 2) << describe(r);
+  ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+  EXPECT_NE(r.err.find("simplify: nothing would stop it"), std::string::npos) << r.err;
+  // The same in a pipeline file, naming the step.
+  write_file(dir / "p.json",
+             R"({"schema": "aamopt-pipeline/1", "steps": [{"filter": "simplify", "params": {"ratio": 0}}]})");
+  r = run({"run", dir / "p.json", missing, "-o", dir / "o.aam"}, kCoreOnly);
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_NE(r.err.find("steps[0]: simplify: nothing would stop it"), std::string::npos) << r.err;
+  // With another stop given, the same ratio is fine.
+  write_file(dir / "in.aam", bump_aam(4));
+  r = run(
+      {"optimize", dir / "in.aam", "-o", dir / "o.aam", "--filter", "simplify:ratio=0,target_triangles=8"},
+      kCoreOnly);
+  EXPECT_EQ(r.code, 0) << describe(r);
+  EXPECT_LE(triangle_count_of(dir / "o.aam"), 8u);
+}
+
 TEST(CliLod, AFailingLevelWritesNoLevel) {
   TempDir dir;
   std::string in = dir / "bump.aam", out = dir / "o.aam";

@@ -232,20 +232,22 @@ bool parse_output(const json& out, OutputSettings* settings, std::string* proble
 
 /// One step object {"filter": ID, "params": {...}} at `where`; "" or the
 /// problem. `given` gets the parameter names it sets.
-std::string parse_json_step(const json& s, const std::string& where, const FilterRegistry& registry, Step* out,
-                            std::vector<std::string>* given) {
+std::string parse_json_step(const json& s, const std::string& where, const FilterRegistry& registry,
+                            Step* out, std::vector<std::string>* given) {
   if (!s.is_object())
     return where + ": expected an object {\"filter\": ID, \"params\": {...}}, got " + s.type_name();
   if (std::string u = unknown_key(s, {"filter", "params"}); !u.empty()) return where + ": " + u;
   if (!s.contains("filter")) return where + ": missing \"filter\"";
-  if (!s["filter"].is_string()) return where + ": filter: expected a filter id string, got " + s["filter"].type_name();
+  if (!s["filter"].is_string())
+    return where + ": filter: expected a filter id string, got " + s["filter"].type_name();
   const std::string id = s["filter"].get<std::string>();
   const RegisteredFilter* filter = registry.find(id);
   if (!filter) return where + ": " + no_filter_message(id, registry);
   Step step = default_step(*filter);
   if (s.contains("params")) {
     const json& params = s["params"];
-    if (!params.is_object()) return where + ": " + id + ": params: expected an object, got " + params.type_name();
+    if (!params.is_object())
+      return where + ": " + id + ": params: expected an object, got " + params.type_name();
     for (auto it = params.begin(); it != params.end(); ++it) {
       const ParamSpec* spec = filter->info().find_param(it.key());
       if (!spec) return where + ": " + step.params.set(filter->info(), it.key(), ParamValue{});
@@ -281,25 +283,30 @@ std::string parse_steps(const json& steps, const std::string& where, const Filte
 /// The "lod" object: {"ratios": [...], "reduce": step, "finish": [steps]}.
 std::string parse_lod(const json& lod, const FilterRegistry& registry, std::optional<LodChain>* out) {
   if (!lod.is_object())
-    return std::string("lod: expected an object {\"ratios\": [...], \"reduce\": {...}}, got ") + lod.type_name();
+    return std::string("lod: expected an object {\"ratios\": [...], \"reduce\": {...}}, got ") +
+           lod.type_name();
   if (std::string u = unknown_key(lod, {"ratios", "reduce", "finish"}); !u.empty()) return "lod: " + u;
   LodChain chain;
   if (!lod.contains("ratios")) return "lod: missing \"ratios\": [0.5, 0.25, ...]";
   const json& ratios = lod["ratios"];
-  if (!ratios.is_array()) return std::string("lod: ratios: expected an array of numbers, got ") + ratios.type_name();
+  if (!ratios.is_array())
+    return std::string("lod: ratios: expected an array of numbers, got ") + ratios.type_name();
   for (const json& r : ratios) {
     if (!r.is_number()) return std::string("lod: ratios: expected numbers, got a ") + r.type_name();
     chain.ratios.push_back(r.get<double>());
   }
-  if (std::string problem = check_lod_ratios(chain.ratios); !problem.empty()) return "lod: ratios: " + problem;
+  if (std::string problem = check_lod_ratios(chain.ratios); !problem.empty())
+    return "lod: ratios: " + problem;
   if (!lod.contains("reduce")) return "lod: missing \"reduce\": {\"filter\": ID, \"params\": {...}}";
   std::vector<std::string> given;
   if (std::string problem = parse_json_step(lod["reduce"], "lod: reduce", registry, &chain.reduce, &given);
       !problem.empty())
     return problem;
-  if (std::string problem = check_reducer(chain.reduce, given); !problem.empty()) return "lod: reduce: " + problem;
+  if (std::string problem = check_reducer(chain.reduce, given); !problem.empty())
+    return "lod: reduce: " + problem;
   if (lod.contains("finish"))
-    if (std::string problem = parse_steps(lod["finish"], "lod: finish", registry, &chain.finish); !problem.empty())
+    if (std::string problem = parse_steps(lod["finish"], "lod: finish", registry, &chain.finish);
+        !problem.empty())
       return problem;
   *out = std::move(chain);
   return {};

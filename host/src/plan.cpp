@@ -97,7 +97,8 @@ std::optional<std::vector<double>> parse_lod_ratios(std::string_view text, std::
   size_t start = 0;
   while (true) {
     const size_t comma = text.find(',', start);
-    std::string piece(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    std::string piece(
+        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     while (!piece.empty() && piece.front() == ' ')
       piece.erase(piece.begin());
     while (!piece.empty() && piece.back() == ' ')
@@ -164,7 +165,8 @@ std::string lod_step(const Step& reduce, size_t target, size_t current_triangles
   const bool has_ratio = info.find_param(kRatioParam) != nullptr;
   if (!has_target && !has_ratio) return check_reducer(reduce, {});
   if (has_target)
-    if (std::string p = out->params.set(info, kTargetTrianglesParam, ParamValue{static_cast<int64_t>(target)});
+    if (std::string p =
+            out->params.set(info, kTargetTrianglesParam, ParamValue{static_cast<int64_t>(target)});
         !p.empty())
       return p;
   if (has_ratio) {

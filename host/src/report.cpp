@@ -69,7 +69,8 @@ Json report_json(const RunReport& run, const Plan& plan, const PlanResult& resul
   } else {
     report["levels"] = nullptr;
   }
-  report["output"] = result.outputs.size() == 1 ? file_json(run.write, result.outputs[0].doc, files[0]) : Json(nullptr);
+  report["output"] =
+      result.outputs.size() == 1 ? file_json(run.write, result.outputs[0].doc, files[0]) : Json(nullptr);
   return report;
 }
 

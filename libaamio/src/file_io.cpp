@@ -10,10 +10,28 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 namespace aam {
+
+namespace {
+
+/// Asks the kernel for transparent huge pages under a large buffer that is
+/// about to be filled: 2 MB pages instead of 4 KB ones, so filling a 100 MB
+/// file costs 50 page faults instead of 25,000.
+/// note: only a hint (THP may be off, or "madvise" only, as on Debian);
+/// the page-aligned interior of the buffer is advised, nothing else.
+void advise_huge_pages(char* data, size_t size) {
+  constexpr size_t kHuge = size_t(2) << 20;
+  if (size < 2 * kHuge) return;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + size) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+} // namespace
 
 std::optional<std::string> read_bytes(const std::string& path, std::string* error) {
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -28,7 +46,10 @@ std::optional<std::string> read_bytes(const std::string& path, std::string* erro
     return std::nullopt;
   }
   std::string bytes;
-  bytes.resize(static_cast<size_t>(st.st_size));
+  const size_t size = static_cast<size_t>(st.st_size);
+  bytes.reserve(size);
+  advise_huge_pages(bytes.data(), size);
+  bytes.resize(size);
   size_t done = 0;
   while (done < bytes.size()) {
     ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);

@@ -97,8 +97,7 @@ size_t count_all(const std::vector<Material>& list) {
 void collect_textures(const std::vector<Material>& materials, const std::string& prefix, bool top,
                       std::vector<TextureRef>& out) {
   for (const Material& m : materials) {
-    const std::string label =
-        top ? "Mat# " + std::to_string(m.id) : prefix + " Sub " + std::to_string(m.id);
+    const std::string label = top ? "Mat# " + std::to_string(m.id) : prefix + " Sub " + std::to_string(m.id);
     const TextureSlot* slots[2] = {&m.primary, &m.secondary};
     for (int layer = 0; layer < 2; ++layer) {
       const TextureSlot& slot = *slots[layer];

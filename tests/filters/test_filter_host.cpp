@@ -11,10 +11,10 @@
 #include "test_paths.h"
 
 #include "core_filters.h"
+#include "progress_bar.h"
 #include <aam/host/filter_json.h>
 #include <aam/host/pipeline.h>
 #include <aam/host/plugin_loader.h>
-#include "progress_bar.h"
 #include <aam/host/run.h>
 
 #include <aam/aamio.h>

@@ -12,7 +12,8 @@ public:
                                       "Never listed",
                                       "Belongs to a refused plugin.",
                                       aam::FilterCategory::Measure,
-                                      {}, {}};
+                                      {},
+                                      {}};
     return info;
   }
   aam::FilterResult apply(aam::Document&, const aam::ParamSet&, aam::Progress&) const override { return {}; }

@@ -40,7 +40,8 @@ public:
          param("ratio", ParamType::Float, 0.5, 0, 1), param("tolerance", ParamType::Percentage, 1.0, 0, 100),
          param("mode", ParamType::Enum, std::string("fast"), -kInf, kInf, {"fast", "exact"}),
          param("label", ParamType::String, std::string()), param("tint", ParamType::Color, Color{1, 1, 1}),
-         param("file", ParamType::FilePath, std::string())}, {}};
+         param("file", ParamType::FilePath, std::string())},
+        {}};
     return info;
   }
   FilterResult apply(Document&, const ParamSet& params, Progress&) const override {
@@ -61,7 +62,8 @@ public:
                                  "Translate along x",
                                  "Moves every vertex of every frame by dx along x.",
                                  FilterCategory::Remeshing,
-                                 {param("dx", ParamType::Float, 1.0, -1000, 1000)}, {}};
+                                 {param("dx", ParamType::Float, 1.0, -1000, 1000)},
+                                 {}};
     return info;
   }
   FilterResult apply(Document& doc, const ParamSet& params, Progress& progress) const override {
@@ -94,8 +96,8 @@ public:
 class ProgressFilter : public Filter {
 public:
   const FilterInfo& info() const override {
-    static const FilterInfo info{
-        "test_progress", "Progress", "Reports progress until cancelled.", FilterCategory::Measure, {}, {}};
+    static const FilterInfo info{"test_progress",         "Progress", "Reports progress until cancelled.",
+                                 FilterCategory::Measure, {},         {}};
     return info;
   }
   FilterResult apply(Document&, const ParamSet&, Progress& progress) const override {
@@ -117,11 +119,9 @@ public:
 class InterruptFilter : public Filter {
 public:
   const FilterInfo& info() const override {
-    static const FilterInfo info{"test_interrupt",
-                                 "Interrupt",
-                                 "Raises SIGINT, then waits to be cancelled.",
-                                 FilterCategory::Measure,
-                                 {}, {}};
+    static const FilterInfo info{
+        "test_interrupt",        "Interrupt", "Raises SIGINT, then waits to be cancelled.",
+        FilterCategory::Measure, {},          {}};
     return info;
   }
   FilterResult apply(Document&, const ParamSet&, Progress& progress) const override {
@@ -141,8 +141,8 @@ public:
 class FailFilter : public Filter {
 public:
   const FilterInfo& info() const override {
-    static const FilterInfo info{
-        "test_fail", "Fail", "Refuses every document.", FilterCategory::Cleaning, {}, {}};
+    static const FilterInfo info{"test_fail", "Fail", "Refuses every document.", FilterCategory::Cleaning,
+                                 {},          {}};
     return info;
   }
   FilterResult apply(Document&, const ParamSet&, Progress&) const override {
@@ -156,7 +156,8 @@ public:
 class ThrowFilter : public Filter {
 public:
   const FilterInfo& info() const override {
-    static const FilterInfo info{"test_throw", "Throw", "Throws an exception.", FilterCategory::Cleaning, {}, {}};
+    static const FilterInfo info{"test_throw", "Throw", "Throws an exception.", FilterCategory::Cleaning,
+                                 {},           {}};
     return info;
   }
   FilterResult apply(Document&, const ParamSet&, Progress&) const override {

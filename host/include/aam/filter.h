@@ -85,8 +85,10 @@ struct FilterInfo {
 /// document level by level (an LOD chain, aam/host/plan.h) sets these on its
 /// reducing step, whichever filter that is. A filter that reduces triangles
 /// should name its targets so.
-inline constexpr std::string_view kTargetTrianglesParam = "target_triangles"; ///< Int: keep at most N triangles
-inline constexpr std::string_view kRatioParam = "ratio"; ///< Float: keep this fraction (0..1] of the triangles
+inline constexpr std::string_view kTargetTrianglesParam =
+    "target_triangles"; ///< Int: keep at most N triangles
+inline constexpr std::string_view kRatioParam =
+    "ratio"; ///< Float: keep this fraction (0..1] of the triangles
 
 /// The values of a filter's parameters: every parameter of the FilterInfo it
 /// was made for has one (its default unless set). Setting checks the type,
@@ -214,7 +216,7 @@ typedef const aam_plugin_v1* (*aam_plugin_entry_fn)(void);
 /// Declares a plugin's entry point from an array of filters that lives as
 /// long as the library: `static const aam::Filter* const kFilters[] = {...};
 /// AAM_DECLARE_PLUGIN_TABLE("core", kFilters)`.
-#define AAM_DECLARE_PLUGIN_TABLE(plugin_name, filter_array)                                                   \
+#define AAM_DECLARE_PLUGIN_TABLE(plugin_name, filter_array)                                                  \
   extern "C" __attribute__((visibility("default"))) const aam_plugin_v1* aam_plugin_entry(void) {            \
     static const aam_plugin_v1 plugin = {AAM_FILTER_ABI_VERSION,                                             \
                                          AAMIO_VERSION_NUMBER,                                               \

@@ -52,39 +52,43 @@ namespace aam {
 template <class Options> class ParamTable {
 public:
   /// A bool member: `true`/`false`.
-  ParamTable& flag(std::string_view name, bool Options::*member, std::string_view label, std::string_view help) {
+  ParamTable& flag(std::string_view name, bool Options::*member, std::string_view label,
+                   std::string_view help) {
     ParamSpec spec = make(name, ParamType::Bool, label, help);
-    entries_.push_back({std::move(spec), [member](Options& o, const ParamValue& v) { o.*member = std::get<bool>(v); },
+    entries_.push_back({std::move(spec),
+                        [member](Options& o, const ParamValue& v) { o.*member = std::get<bool>(v); },
                         [member](const Options& o) { return ParamValue{o.*member}; }});
     return *this;
   }
 
   /// An integer member of any integral type, in min..max (inclusive).
   template <class Int>
-  ParamTable& integer(std::string_view name, Int Options::*member, std::string_view label, std::string_view help,
-                      int64_t min, int64_t max) {
-    static_assert(std::is_integral_v<Int> && !std::is_same_v<Int, bool>, "integer() binds an integral member");
+  ParamTable& integer(std::string_view name, Int Options::*member, std::string_view label,
+                      std::string_view help, int64_t min, int64_t max) {
+    static_assert(std::is_integral_v<Int> && !std::is_same_v<Int, bool>,
+                  "integer() binds an integral member");
     ParamSpec spec = make(name, ParamType::Int, label, help);
     spec.min = static_cast<double>(min);
     spec.max = static_cast<double>(max);
     entries_.push_back(
-        {std::move(spec), [member](Options& o, const ParamValue& v) { o.*member = static_cast<Int>(std::get<int64_t>(v)); },
+        {std::move(spec),
+         [member](Options& o, const ParamValue& v) { o.*member = static_cast<Int>(std::get<int64_t>(v)); },
          [member](const Options& o) { return ParamValue{static_cast<int64_t>(o.*member)}; }});
     return *this;
   }
 
   /// A floating-point member, in min..max (inclusive; infinities for no bound).
   template <class Real>
-  ParamTable& number(std::string_view name, Real Options::*member, std::string_view label, std::string_view help,
-                     double min, double max) {
+  ParamTable& number(std::string_view name, Real Options::*member, std::string_view label,
+                     std::string_view help, double min, double max) {
     return real(ParamType::Float, name, member, label, help, min, max);
   }
 
   /// A floating-point member holding a percentage of the bounding-box
   /// diagonal (document_diagonal): 1.0 means 1 %. Text values may end in '%'.
   template <class Real>
-  ParamTable& percentage(std::string_view name, Real Options::*member, std::string_view label, std::string_view help,
-                         double min, double max) {
+  ParamTable& percentage(std::string_view name, Real Options::*member, std::string_view label,
+                         std::string_view help, double min, double max) {
     return real(ParamType::Percentage, name, member, label, help, min, max);
   }
 
@@ -112,19 +116,23 @@ public:
   }
 
   /// A std::string member holding free text.
-  ParamTable& text(std::string_view name, std::string Options::*member, std::string_view label, std::string_view help) {
+  ParamTable& text(std::string_view name, std::string Options::*member, std::string_view label,
+                   std::string_view help) {
     return string_like(ParamType::String, name, member, label, help);
   }
 
   /// A std::string member holding a file path (passed as written).
-  ParamTable& path(std::string_view name, std::string Options::*member, std::string_view label, std::string_view help) {
+  ParamTable& path(std::string_view name, std::string Options::*member, std::string_view label,
+                   std::string_view help) {
     return string_like(ParamType::FilePath, name, member, label, help);
   }
 
   /// A Color member, components in 0..1.
-  ParamTable& color(std::string_view name, Color Options::*member, std::string_view label, std::string_view help) {
+  ParamTable& color(std::string_view name, Color Options::*member, std::string_view label,
+                    std::string_view help) {
     ParamSpec spec = make(name, ParamType::Color, label, help);
-    entries_.push_back({std::move(spec), [member](Options& o, const ParamValue& v) { o.*member = std::get<Color>(v); },
+    entries_.push_back({std::move(spec),
+                        [member](Options& o, const ParamValue& v) { o.*member = std::get<Color>(v); },
                         [member](const Options& o) { return ParamValue{o.*member}; }});
     return *this;
   }
@@ -157,7 +165,8 @@ public:
     for (size_t i = 0; i < entries_.size(); ++i) {
       // note: a ParamSet holds its values in the FilterInfo's order, which
       // is this table's; the name check keeps a foreign set harmless.
-      if (i < values.size() && values[i].first == entries_[i].spec.name) entries_[i].store(options, values[i].second);
+      if (i < values.size() && values[i].first == entries_[i].spec.name)
+        entries_[i].store(options, values[i].second);
       else
         assert(false && "ParamTable::unpack: a ParamSet made for another filter");
     }
@@ -178,7 +187,8 @@ private:
     std::function<ParamValue(const Options&)> load;
   };
 
-  static ParamSpec make(std::string_view name, ParamType type, std::string_view label, std::string_view help) {
+  static ParamSpec make(std::string_view name, ParamType type, std::string_view label,
+                        std::string_view help) {
     ParamSpec spec;
     spec.name = std::string(name);
     spec.type = type;
@@ -195,13 +205,14 @@ private:
     spec.min = min;
     spec.max = max;
     entries_.push_back(
-        {std::move(spec), [member](Options& o, const ParamValue& v) { o.*member = static_cast<Real>(std::get<double>(v)); },
+        {std::move(spec),
+         [member](Options& o, const ParamValue& v) { o.*member = static_cast<Real>(std::get<double>(v)); },
          [member](const Options& o) { return ParamValue{static_cast<double>(o.*member)}; }});
     return *this;
   }
 
-  ParamTable& string_like(ParamType type, std::string_view name, std::string Options::*member, std::string_view label,
-                          std::string_view help) {
+  ParamTable& string_like(ParamType type, std::string_view name, std::string Options::*member,
+                          std::string_view label, std::string_view help) {
     ParamSpec spec = make(name, type, label, help);
     entries_.push_back({std::move(spec),
                         [member](Options& o, const ParamValue& v) { o.*member = std::get<std::string>(v); },
@@ -220,11 +231,13 @@ public:
   /// An integral member, reported as an integer.
   template <class Int> OutputTable& count(std::string_view name, Int Report::*member, std::string_view help) {
     static_assert(std::is_integral_v<Int>, "count() binds an integral member");
-    return add(name, help, [member](const Report& r) { return OutputValue{static_cast<int64_t>(r.*member)}; });
+    return add(name, help,
+               [member](const Report& r) { return OutputValue{static_cast<int64_t>(r.*member)}; });
   }
 
   /// A floating-point member, reported as a number.
-  template <class Real> OutputTable& number(std::string_view name, Real Report::*member, std::string_view help) {
+  template <class Real>
+  OutputTable& number(std::string_view name, Real Report::*member, std::string_view help) {
     static_assert(std::is_floating_point_v<Real>, "number() binds a floating-point member");
     return add(name, help, [member](const Report& r) { return OutputValue{static_cast<double>(r.*member)}; });
   }
@@ -256,7 +269,8 @@ private:
     std::function<OutputValue(const Report&)> value;
   };
 
-  OutputTable& add(std::string_view name, std::string_view help, std::function<OutputValue(const Report&)> value) {
+  OutputTable& add(std::string_view name, std::string_view help,
+                   std::function<OutputValue(const Report&)> value) {
     entries_.push_back({OutputSpec{std::string(name), std::string(help)}, std::move(value)});
     return *this;
   }
@@ -281,8 +295,8 @@ public:
   using Run = Status (*)(Document& doc, const Options& options, Report* report, Progress* progress);
   using Summary = std::string (*)(const Options& options, const Report& report);
 
-  FilterBinding(FilterDescription description, ParamTable<Options> params, OutputTable<Report> outputs, Run run,
-                Summary summary)
+  FilterBinding(FilterDescription description, ParamTable<Options> params, OutputTable<Report> outputs,
+                Run run, Summary summary)
       : params_(std::move(params)), outputs_(std::move(outputs)), run_(run), summary_(summary) {
     info_.id = std::string(description.id);
     info_.name = std::string(description.name);

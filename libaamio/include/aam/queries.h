@@ -62,10 +62,10 @@ size_t sub_material_count(const Document& doc);
 
 /// A texture file named by a material (`FN:` of a `Tx: Y` or `TS: Y` block).
 struct TextureRef {
-  std::string file;         ///< as written after FN:
-  std::string material;     ///< "Mat# 0", "Mat# 0 Sub 2", ...
-  int layer = 0;            ///< 0 = primary (Tx), 1 = secondary (TS)
-  SourcePosition position;  ///< of the FN: tag, as the reader recorded it
+  std::string file;        ///< as written after FN:
+  std::string material;    ///< "Mat# 0", "Mat# 0 Sub 2", ...
+  int layer = 0;           ///< 0 = primary (Tx), 1 = secondary (TS)
+  SourcePosition position; ///< of the FN: tag, as the reader recorded it
 };
 
 /// Every texture the materials name (a non-empty FN: of a texture slot set

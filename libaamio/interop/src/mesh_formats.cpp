@@ -88,8 +88,7 @@ std::vector<std::string> conversion_losses(const Document& doc, Format format) {
   if (groups > 1) lost.push_back(counted(groups, "group", "groups") + " (merged into one mesh)");
   if (doc.objects.size() > 1)
     lost.push_back(counted(doc.objects.size(), "object", "objects") + " (merged into one mesh)");
-  if (doc.frame_labels.size() > 1)
-    lost.push_back("frames 1.." + std::to_string(doc.frame_labels.size() - 1));
+  if (doc.frame_labels.size() > 1) lost.push_back("frames 1.." + std::to_string(doc.frame_labels.size() - 1));
   if (tracks > 0) lost.push_back(counted(tracks, "animation track", "animation tracks"));
   return lost;
 }

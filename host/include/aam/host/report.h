@@ -24,11 +24,11 @@ nlohmann::ordered_json counts_json(const Document& doc);
 
 /// What the caller knows about the run beyond the plan's result.
 struct RunReport {
-  std::string command;  ///< "optimize", "run", ...
-  std::string pipeline; ///< the pipeline file; "" for none (null in the report)
-  std::string input;    ///< IN
+  std::string command;                 ///< "optimize", "run", ...
+  std::string pipeline;                ///< the pipeline file; "" for none (null in the report)
+  std::string input;                   ///< IN
   nlohmann::ordered_json input_counts; ///< counts_json of IN as read
-  WriteOptions write;   ///< how every file was written
+  WriteOptions write;                  ///< how every file was written
 };
 
 /// One file written: PlanResult::outputs[i] went to files[i].
