@@ -86,8 +86,8 @@ Triangle tri(uint32_t a, uint32_t b, uint32_t c) {
 
 /// The document both readers promise: header Mesh, no SmGEnabled, one
 /// object "mesh" (id 0, parent -1, MatID -1), one group 0.
-Document expected(std::vector<Vec3> positions, std::vector<Triangle> triangles, std::vector<Vec2> tex_coords = {},
-                  std::vector<TexTriangle> tex = {}) {
+Document expected(std::vector<Vec3> positions, std::vector<Triangle> triangles,
+                  std::vector<Vec2> tex_coords = {}, std::vector<TexTriangle> tex = {}) {
   Document d;
   d.header = Header::Mesh;
   d.smoothing_groups_enabled = false;
@@ -118,7 +118,7 @@ const char* enc_name(Enc e) {
 }
 
 struct Prop {
-  std::string type;       ///< value type (list: entry type)
+  std::string type; ///< value type (list: entry type)
   std::string name;
   std::string count = ""; ///< list length type; empty for a scalar
 };
@@ -131,8 +131,7 @@ struct Elem {
 
 constexpr bool kHostBig = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 
-template <class T>
-void put(std::string& out, T v, bool big) {
+template <class T> void put(std::string& out, T v, bool big) {
   char b[sizeof(T)];
   std::memcpy(b, &v, sizeof(T));
   if (big != kHostBig) std::reverse(b, b + sizeof(T));
@@ -151,15 +150,24 @@ void put_value(std::string& out, const std::string& type, double v, Enc enc) {
     return;
   }
   const bool big = enc == Enc::Big;
-  if (type == "char" || type == "int8") put(out, static_cast<int8_t>(v), big);
-  else if (type == "uchar" || type == "uint8") put(out, static_cast<uint8_t>(v), big);
-  else if (type == "short" || type == "int16") put(out, static_cast<int16_t>(v), big);
-  else if (type == "ushort" || type == "uint16") put(out, static_cast<uint16_t>(v), big);
-  else if (type == "int" || type == "int32") put(out, static_cast<int32_t>(v), big);
-  else if (type == "uint" || type == "uint32") put(out, static_cast<uint32_t>(static_cast<int64_t>(v)), big);
-  else if (type == "float" || type == "float32") put(out, static_cast<float>(v), big);
-  else if (type == "double" || type == "float64") put(out, v, big);
-  else ADD_FAILURE() << "unknown type " << type;
+  if (type == "char" || type == "int8")
+    put(out, static_cast<int8_t>(v), big);
+  else if (type == "uchar" || type == "uint8")
+    put(out, static_cast<uint8_t>(v), big);
+  else if (type == "short" || type == "int16")
+    put(out, static_cast<int16_t>(v), big);
+  else if (type == "ushort" || type == "uint16")
+    put(out, static_cast<uint16_t>(v), big);
+  else if (type == "int" || type == "int32")
+    put(out, static_cast<int32_t>(v), big);
+  else if (type == "uint" || type == "uint32")
+    put(out, static_cast<uint32_t>(static_cast<int64_t>(v)), big);
+  else if (type == "float" || type == "float32")
+    put(out, static_cast<float>(v), big);
+  else if (type == "double" || type == "float64")
+    put(out, v, big);
+  else
+    ADD_FAILURE() << "unknown type " << type;
 }
 
 std::string make_ply(const std::vector<Elem>& elems, Enc enc) {
@@ -202,7 +210,8 @@ Elem face_element(const std::vector<std::vector<double>>& faces, const std::stri
 
 // The house: a square (quad), a roof (triangle), the whole outline as a
 // pentagon, and a sixth vertex no face uses.
-const std::vector<Vec3> kHouse = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {1, 3, 0}, {0.1f, -2.5e-3f, 1e10f}};
+const std::vector<Vec3> kHouse = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0},
+                                  {0, 2, 0}, {1, 3, 0}, {0.1f, -2.5e-3f, 1e10f}};
 const std::vector<std::vector<double>> kHouseFaces = {{0, 1, 2, 3}, {3, 2, 4}, {0, 1, 2, 4, 3}};
 // Fans from the first corner: (0,1,2) (0,2,3); (3,2,4); (0,1,2) (0,2,4) (0,4,3).
 const std::vector<Triangle> kHouseTriangles = {tri(0, 1, 2), tri(0, 2, 3), tri(3, 2, 4),
@@ -285,11 +294,11 @@ TEST(PlyReader, CoordinatesAndIndicesOfEveryType) {
 }
 
 TEST(PlyReader, SkipsEveryOtherPropertyAndElementOfEveryType) {
-  const std::vector<std::string> types = {"char",  "uchar", "short",  "ushort", "int",    "uint",
-                                          "float", "double", "int8",  "uint8",  "int16",  "uint16",
+  const std::vector<std::string> types = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                          "float", "double", "int8",    "uint8",  "int16", "uint16",
                                           "int32", "uint32", "float32", "float64"};
-  const std::vector<std::string> counts = {"char",  "uchar", "short", "ushort", "int",   "uint",
-                                           "int8",  "uint8", "int16", "uint16", "int32", "uint32"};
+  const std::vector<std::string> counts = {"char", "uchar", "short", "ushort", "int",   "uint",
+                                           "int8", "uint8", "int16", "uint16", "int32", "uint32"};
   // The vertex: x, then every scalar type, y, every list count type with a
   // rotating entry type, z, normals and colors.
   Elem v{"vertex", {{"float", "x"}}, {}};
@@ -331,7 +340,10 @@ TEST(PlyReader, SkipsEveryOtherPropertyAndElementOfEveryType) {
     extra.records.push_back(rec);
   }
   Elem f{"face",
-         {{"int", "flags"}, {"float", "texcoord", "uchar"}, {"uint", "vertex_indices", "ushort"}, {"uchar", "red"},
+         {{"int", "flags"},
+          {"float", "texcoord", "uchar"},
+          {"uint", "vertex_indices", "ushort"},
+          {"uchar", "red"},
           {"double", "quality"}},
          {}};
   for (const auto& face : kHouseFaces)
@@ -364,15 +376,19 @@ TEST(PlyReader, VertexTextureCoordinatesUnderEveryName) {
   // -0.0 is its own value, compared by bits.
   const std::vector<Vec3> pos = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 2, 0}};
   const std::vector<Vec2> uv = {{0.5f, 0.5f}, {0, 0}, {0.5f, 0.5f}, {1, 1}, {-0.0f, 0}};
-  const Document want = expected(pos, {tri(1, 0, 2), tri(2, 3, 0), tri(2, 0, 4)},
-                                 {{0, 0}, {0.5f, 0.5f}, {1, 1}, {-0.0f, 0}}, {{0, 1, 1}, {1, 2, 1}, {1, 1, 3}});
+  const Document want =
+      expected(pos, {tri(1, 0, 2), tri(2, 3, 0), tri(2, 0, 4)}, {{0, 0}, {0.5f, 0.5f}, {1, 1}, {-0.0f, 0}},
+               {{0, 1, 1}, {1, 2, 1}, {1, 1, 3}});
   const std::vector<std::pair<std::string, std::string>> names = {
       {"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texcoord_u", "texcoord_v"}};
   for (const auto& [un, vn] : names)
     for (Enc enc : kEncodings) {
       SCOPED_TRACE(un + " " + vn + " " + enc_name(enc));
       // The UVs after a color and in double precision, v before u.
-      Elem v{"vertex", {{"float", "x"}, {"float", "y"}, {"float", "z"}, {"uchar", "red"}, {"double", vn}, {"float", un}}, {}};
+      Elem v{
+          "vertex",
+          {{"float", "x"}, {"float", "y"}, {"float", "z"}, {"uchar", "red"}, {"double", vn}, {"float", un}},
+          {}};
       for (size_t i = 0; i < pos.size(); ++i)
         v.records.push_back({{pos[i].x}, {pos[i].y}, {pos[i].z}, {9}, {uv[i].y}, {uv[i].x}});
       Result r = ply(make_ply({v, face_element({{1, 0, 2}, {2, 3, 0, 4}})}, enc));
@@ -393,8 +409,8 @@ TEST(PlyReader, OnlyOneTextureCoordinateIsNoUvLayer) {
 TEST(PlyReader, ShortFacesAreSkippedAndDegenerateTrianglesDropped) {
   // Face 1 has 2 corners, face 2 none: skipped. Face 3 (0,2,2,3) fans into
   // (0,2,2), dropped, and (0,2,3); face 4 (1,1,2) is dropped whole.
-  Result r = ply(make_ply({vertex_element(kHouse), face_element({{0, 1, 2}, {0, 1}, {}, {0, 2, 2, 3}, {1, 1, 2}})},
-                          Enc::Ascii));
+  Result r = ply(make_ply(
+      {vertex_element(kHouse), face_element({{0, 1, 2}, {0, 1}, {}, {0, 2, 2, 3}, {1, 1, 2}})}, Enc::Ascii));
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   EXPECT_DOC(r.doc, expected(kHouse, {tri(0, 1, 2), tri(0, 2, 3)}));
   EXPECT_EQ(r.stats.faces, 5u);
@@ -432,7 +448,8 @@ TEST(PlyReader, TristripsWithRestartsAndAlternateWinding) {
   strips.records.push_back({{0, 1, 2, 3, 4, -1, 5, 6, 7, -1, -1, 3, 3, 4, 5}});
   strips.records.push_back({{2, 3, 4}});
   const std::vector<Vec3> p = zigzag();
-  const std::vector<Triangle> want = {tri(0, 1, 2), tri(2, 1, 3), tri(2, 3, 4), tri(5, 6, 7), tri(4, 3, 5), tri(2, 3, 4)};
+  const std::vector<Triangle> want = {tri(0, 1, 2), tri(2, 1, 3), tri(2, 3, 4),
+                                      tri(5, 6, 7), tri(4, 3, 5), tri(2, 3, 4)};
   for (Enc enc : kEncodings) {
     SCOPED_TRACE(enc_name(enc));
     Result r = ply(make_ply({vertex_element(p), strips}, enc));
@@ -478,8 +495,8 @@ TEST(PlyReader, TristripsWithAnUnexpectedLayoutSaySo) {
   EXPECT_EQ(scalar.status.message, "t.ply:8:10: expected a property 'list <integer type> <integer type> "
                                    "vertex_indices' on element 'tristrips', found a scalar 'int'");
   Result floats = ply(head + "property list int float vertex_indices\n" + data);
-  EXPECT_EQ(floats.status.message,
-            "t.ply:8:19: expected an integer type for the entries of 'vertex_indices' on 'tristrips', found 'float'");
+  EXPECT_EQ(floats.status.message, "t.ply:8:19: expected an integer type for the entries of 'vertex_indices' "
+                                   "on 'tristrips', found 'float'");
   Result other = ply(head + "property list int int strip\nproperty float q\n" + data);
   EXPECT_EQ(other.status.message,
             "t.ply:7:9: expected a property 'list <integer type> <integer type> vertex_indices' on element "
@@ -497,29 +514,35 @@ TEST(PlyReaderErrors, HeaderErrorsNameWhatWasFound) {
       {"", "t.ply:1:1: expected 'ply' (the first line of a PLY file), found end of file"},
       {"PLX\n", "t.ply:1:1: expected 'ply' (the first line of a PLY file), found 'PLX'"},
       {"ply\nformat binary_middle_endian 1.0\n" + v + "end_header\n",
-       "t.ply:2:8: expected 'ascii', 'binary_little_endian' or 'binary_big_endian', found 'binary_middle_endian'"},
+       "t.ply:2:8: expected 'ascii', 'binary_little_endian' or 'binary_big_endian', found "
+       "'binary_middle_endian'"},
       {"ply\nformat ascii\n", "t.ply:2:13: expected a format version ('1.0'), found end of line"},
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty int64 x\n",
-       "t.ply:4:10: expected 'list' or a PLY type (char, uchar, short, ushort, int, uint, float, double, int8, "
+       "t.ply:4:10: expected 'list' or a PLY type (char, uchar, short, ushort, int, uint, float, double, "
+       "int8, "
        "uint8, int16, uint16, int32, uint32, float32, float64), found 'int64'"},
       {"ply\nformat ascii 1.0\nproperty float x\n",
        "t.ply:3:1: expected an 'element' line before the first 'property', found 'property'"},
-      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty list uchar float x\nproperty float y\nproperty float z\n"
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty list uchar float x\nproperty float y\nproperty "
+       "float z\n"
        "element face 0\nproperty list uchar int vertex_indices\nend_header\n",
        "t.ply:4:10: expected a scalar property 'x' on element 'vertex', found a list"},
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty list float int vertex_indices\n",
        "t.ply:4:15: expected an integer type for the length of a list, found 'float'"},
-      {"ply\nformat ascii 1.0\nelement vertex -3\n", "t.ply:3:16: expected an element count (0 or more), found '-3'"},
+      {"ply\nformat ascii 1.0\nelement vertex -3\n",
+       "t.ply:3:16: expected an element count (0 or more), found '-3'"},
       {"ply\nformat ascii 1.0\nelement vertex 3 4\n",
        "t.ply:3:18: expected the end of the 'element' line, found '4'"},
       {"ply\nformat ascii 1.0\n" + v + "property float x\n",
        "t.ply:7:16: expected a property name not yet given for element 'vertex', found 'x'"},
       {"ply\nformat ascii 1.0\nelemnt vertex 3\n",
        "t.ply:3:1: expected 'format', 'element', 'property', 'comment' or 'end_header', found 'elemnt'"},
-      {"ply\n" + v + "end_header\n", "t.ply:6:1: expected a 'format' line before 'end_header', found 'end_header'"},
+      {"ply\n" + v + "end_header\n",
+       "t.ply:6:1: expected a 'format' line before 'end_header', found 'end_header'"},
       {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float z\nelement face 0\n"
        "property list uchar int vertex_indices\nend_header\n",
-       "t.ply:3:9: expected properties 'x', 'y' and 'z' on element 'vertex', found properties 'x' (float), 'z' "
+       "t.ply:3:9: expected properties 'x', 'y' and 'z' on element 'vertex', found properties 'x' (float), "
+       "'z' "
        "(float)"},
   };
   for (const Case& c : cases) {
@@ -543,18 +566,39 @@ TEST(PlyReaderErrors, HeaderWithoutEndHeaderFailsInOnePass) {
   EXPECT_EQ(ply(many).status.message, "t.ply:200003:1: expected 'end_header', found end of file");
 }
 
+TEST(PlyReaderErrors, ElementsWithoutPropertiesAreSkippedWhateverTheirCount) {
+  // No bytes back such an element, so its count cannot be checked against
+  // them; reading must not loop over it.
+  for (Enc enc : kEncodings) {
+    SCOPED_TRACE(enc_name(enc));
+    std::string bytes = make_ply({vertex_element(kHouse), face_element(kHouseFaces)}, enc);
+    bytes.insert(bytes.find("element face"), "element nothing 18446744073709551615\n");
+    Result r = ply(bytes);
+    ASSERT_TRUE(r.status.ok()) << r.status.message;
+    EXPECT_DOC(r.doc, expected(kHouse, kHouseTriangles));
+  }
+}
+
+TEST(PlyReaderErrors, ALoneCarriageReturnEndsAHeaderLine) {
+  // As text_position counts lines: the text after the CR is a line of its own.
+  EXPECT_EQ(ply("ply\nformat ascii 1.0\nelement vertex 3\rjunk\n").status.message,
+            "t.ply:4:1: expected 'format', 'element', 'property', 'comment' or 'end_header', found 'junk'");
+}
+
 TEST(PlyReaderErrors, NoFacesNamesTheElementsFound) {
-  EXPECT_EQ(ply("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                "element range_grid 5\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
-                "0\n0\n1 2\n0\n0\n",
-                "scan.ply")
-                .status.message,
-            "scan.ply: no faces: elements are 'vertex' (3), 'range_grid' (5); faces are read from 'face' or "
-            "'tristrips'");
+  EXPECT_EQ(
+      ply("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+          "element range_grid 5\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+          "0\n0\n1 2\n0\n0\n",
+          "scan.ply")
+          .status.message,
+      "scan.ply: no faces: elements are 'vertex' (3), 'range_grid' (5); faces are read from 'face' or "
+      "'tristrips'");
   // A face element whose faces give no triangle.
-  EXPECT_EQ(ply(make_ply({vertex_element(kHouse), face_element({{0, 1}, {2, 2, 3}})}, Enc::Ascii)).status.message,
-            "t.ply: no faces: elements are 'vertex' (6), 'face' (2); faces are read from 'face' or 'tristrips' "
-            "(1 faces with fewer than 3 corners skipped, 1 triangles with a repeated vertex dropped)");
+  EXPECT_EQ(
+      ply(make_ply({vertex_element(kHouse), face_element({{0, 1}, {2, 2, 3}})}, Enc::Ascii)).status.message,
+      "t.ply: no faces: elements are 'vertex' (6), 'face' (2); faces are read from 'face' or 'tristrips' "
+      "(1 faces with fewer than 3 corners skipped, 1 triangles with a repeated vertex dropped)");
   EXPECT_EQ(ply("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n")
                 .status.message,
             "t.ply: no vertices: elements are 'face' (0); vertices are read from 'vertex'");
@@ -566,26 +610,30 @@ TEST(PlyReaderErrors, CountsBeyondTheBytesAreRefusedBeforeAllocating) {
   struct Case {
     std::string bytes, message;
   };
-  const std::string head_bin = "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
-                               "property float y\nproperty float z\nelement face 1\n"
-                               "property list uchar int vertex_indices\nend_header\n";
-  const std::string head_ascii = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                                 "property float z\nelement face 1000000\nproperty list uchar int vertex_indices\n"
-                                 "end_header\n";
+  const std::string head_bin =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string head_ascii =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1000000\nproperty list uchar int vertex_indices\n"
+      "end_header\n";
   std::string four_faces_ascii = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   std::string bin_data(24, '\0'); // two vertices' worth
   const std::vector<Case> cases = {
       // 24 bytes: 2 vertices of 12 bytes (x y z).
-      {head_bin + bin_data, "t.ply:3:16: expected a 'vertex' count the data can hold (at most 2: 12 bytes each "
-                            "at least, 24 bytes left), found '1000000000'"},
+      {head_bin + bin_data,
+       "t.ply:3:16: expected a 'vertex' count the data can hold (at most 2: 12 bytes each "
+       "at least, 24 bytes left), found '1000000000'"},
       // 26 bytes: the 3 vertices take 9 numbers, 18 bytes; 8 are left for
       // faces of at least one number (the list length) each: 4 of them.
       {"ply\nformat binary_big_endian 1.0\nelement vertex 5000000000\nproperty float x\nproperty float y\n"
-       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" + bin_data,
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n" +
+           bin_data,
        "t.ply:3:16: expected at most 4294967295 vertices (AAM indices are 32-bit), found '5000000000'"},
-      {head_ascii + four_faces_ascii,
-       "t.ply:7:14: expected a 'face' count the data can hold (at most 4: 1 numbers each, 2 bytes per number at "
-       "least, 8 bytes left), found '1000000'"},
+      {head_ascii + four_faces_ascii, "t.ply:7:14: expected a 'face' count the data can hold (at most 4: 1 "
+                                      "numbers each, 2 bytes per number at "
+                                      "least, 8 bytes left), found '1000000'"},
   };
   for (const Case& c : cases) {
     g_largest_allocation = 0;
@@ -597,7 +645,8 @@ TEST(PlyReaderErrors, CountsBeyondTheBytesAreRefusedBeforeAllocating) {
 }
 
 TEST(PlyReaderErrors, AListClaimingABillionCornersFailsOnTheBytes) {
-  std::string bytes = make_ply({vertex_element(zigzag()), face_element({{0, 1, 2}}, "uint", "int")}, Enc::Little);
+  std::string bytes =
+      make_ply({vertex_element(zigzag()), face_element({{0, 1, 2}}, "uint", "int")}, Enc::Little);
   // The face's length is the 4 bytes after the 8 vertices of 12 bytes.
   const size_t length_at = bytes.find("end_header\n") + 11 + 8 * 12;
   std::string billion;
@@ -605,18 +654,21 @@ TEST(PlyReaderErrors, AListClaimingABillionCornersFailsOnTheBytes) {
   bytes.replace(length_at, 4, billion);
   g_largest_allocation = 0;
   Result r = ply(bytes);
-  EXPECT_EQ(r.status.message, "t.ply: byte " + std::to_string(length_at + 4) +
-                                  ": expected 4000000000 bytes for the 1000000000 entries of 'vertex_indices' of "
-                                  "face 0, found 12 (the file ends)");
+  EXPECT_EQ(r.status.message,
+            "t.ply: byte " + std::to_string(length_at + 4) +
+                ": expected 4000000000 bytes for the 1000000000 entries of 'vertex_indices' of "
+                "face 0, found 12 (the file ends)");
   EXPECT_LT(g_largest_allocation, size_t(64 * 1024));
   // The same in ASCII.
   g_largest_allocation = 0;
-  std::string ascii = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                      "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
-                      "1000000000 0 1 2\n";
-  EXPECT_EQ(ply(ascii).status.message,
-            "t.ply:13:1: expected the length of 'vertex_indices' of face 0 that the rest of the file can hold (at "
-            "most 3 entries in its 7 bytes), found '1000000000'");
+  std::string ascii =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+      "1000000000 0 1 2\n";
+  EXPECT_EQ(
+      ply(ascii).status.message,
+      "t.ply:13:1: expected the length of 'vertex_indices' of face 0 that the rest of the file can hold (at "
+      "most 3 entries in its 7 bytes), found '1000000000'");
   EXPECT_LT(g_largest_allocation, size_t(64 * 1024));
 }
 
@@ -626,9 +678,10 @@ TEST(PlyReaderErrors, TruncatedDataNamesItsLocation) {
   std::string bytes = make_ply({vertex_element(zigzag()), face_element({{0, 1, 2}})}, Enc::Big);
   const size_t data = bytes.find("end_header\n") + 11;
   Result cut = ply(bytes.substr(0, data + 8 * 12 + 1 + 5));
-  EXPECT_EQ(cut.status.message, "t.ply: byte " + std::to_string(data + 97) +
-                                    ": expected 12 bytes for the 3 entries of 'vertex_indices' of face 0, found 5 "
-                                    "(the file ends)");
+  EXPECT_EQ(cut.status.message,
+            "t.ply: byte " + std::to_string(data + 97) +
+                ": expected 12 bytes for the 3 entries of 'vertex_indices' of face 0, found 5 "
+                "(the file ends)");
   // A face record cut before its length: its minimum (1 byte) is missing.
   Result no_length = ply(make_ply({vertex_element(zigzag()), face_element({{0, 1, 2}, {0, 1, 2}})}, Enc::Big)
                              .substr(0, data + 8 * 12 + 13));
@@ -636,22 +689,26 @@ TEST(PlyReaderErrors, TruncatedDataNamesItsLocation) {
                                           ": expected at least 1 bytes of face 1, found 0 (the file ends)");
   // Cut in the vertices: the vertex count is more than the bytes hold.
   Result in_vertices = ply(bytes.substr(0, data + 30));
-  EXPECT_EQ(in_vertices.status.message, "t.ply:4:16: expected a 'vertex' count the data can hold (at most 2: 12 "
-                                        "bytes each at least, 30 bytes left), found '8'");
+  EXPECT_EQ(in_vertices.status.message,
+            "t.ply:4:16: expected a 'vertex' count the data can hold (at most 2: 12 "
+            "bytes each at least, 30 bytes left), found '8'");
   // A list of variable length cut in a skipped element.
-  std::string skipped = make_ply({vertex_element(zigzag()), Elem{"extra", {{"double", "w", "uchar"}}, {{{1, 2, 3}}}},
-                                  face_element({{0, 1, 2}})},
-                                 Enc::Little);
+  std::string skipped =
+      make_ply({vertex_element(zigzag()), Elem{"extra", {{"double", "w", "uchar"}}, {{{1, 2, 3}}}},
+                face_element({{0, 1, 2}})},
+               Enc::Little);
   const size_t extra_at = skipped.find("end_header\n") + 11 + 8 * 12;
   EXPECT_EQ(ply(skipped.substr(0, extra_at + 1 + 20)).status.message,
             "t.ply: byte " + std::to_string(extra_at + 1) +
-                ": expected 24 bytes for the 3 entries of property 'w' of element 'extra' 0, found 20 (the file ends)");
+                ": expected 24 bytes for the 3 entries of property 'w' of element 'extra' 0, found 20 (the "
+                "file ends)");
   // ASCII: a list longer than the bytes left is refused on its length; a
   // file cut between vertices (with numbers long enough that the counts
   // still fit) at the next value.
-  EXPECT_EQ(ply(std::string(kHouseAscii).substr(0, std::string(kHouseAscii).size() - 4)).status.message,
-            "t.ply:19:1: expected the length of 'vertex_indices' of face 2 that the rest of the file can hold (at "
-            "most 3 entries in its 7 bytes), found '5'");
+  EXPECT_EQ(
+      ply(std::string(kHouseAscii).substr(0, std::string(kHouseAscii).size() - 4)).status.message,
+      "t.ply:19:1: expected the length of 'vertex_indices' of face 2 that the rest of the file can hold (at "
+      "most 3 entries in its 7 bytes), found '5'");
   std::vector<Vec3> long_numbers;
   for (int i = 0; i < 8; ++i)
     long_numbers.push_back({i * 0.1f, (i % 2) * 0.3f, 0.7f});
@@ -665,9 +722,10 @@ TEST(PlyReaderErrors, TruncatedDataNamesItsLocation) {
 
 TEST(PlyReaderErrors, TrailingData) {
   // ASCII: anything after the last element means the counts are wrong.
-  EXPECT_EQ(ply(std::string(kHouseAscii) + "3 0 1 2\n").status.message,
-            "t.ply:20:1: expected the end of the file after the last element (the header's counts are used up), "
-            "found '3'");
+  EXPECT_EQ(
+      ply(std::string(kHouseAscii) + "3 0 1 2\n").status.message,
+      "t.ply:20:1: expected the end of the file after the last element (the header's counts are used up), "
+      "found '3'");
   Result spaces = ply(std::string(kHouseAscii) + "\n  \r\n\t");
   EXPECT_TRUE(spaces.status.ok()) << spaces.status.message;
   // Binary: bytes after the last element are ignored and counted.
@@ -684,16 +742,20 @@ TEST(PlyReaderErrors, BadValuesNameVertexFaceAndCorner) {
   };
   const std::vector<Case> cases = {
       {"1 3 0\n", "1 abc 0\n", "t.ply:15:3: expected the y coordinate of vertex 4 (a number), found 'abc'"},
-      {"1 3 0\n", "1 nan 0\n", "t.ply:15:3: expected a finite number for the y coordinate of vertex 4, found 'nan'"},
+      {"1 3 0\n", "1 nan 0\n",
+       "t.ply:15:3: expected a finite number for the y coordinate of vertex 4, found 'nan'"},
       {"2 2 0\n", "2 2 -inf\n",
        "t.ply:13:5: expected a finite number for the z coordinate of vertex 2, found '-inf'"},
       {"0 2 0\n", "0 2 1e39\n",
        "t.ply:14:5: expected a finite number for the z coordinate of vertex 3, found '1e39'"},
-      {"3 3 2 4\n", "3 3 2 6\n", "t.ply:18:7: expected a vertex index in 0..5 for corner 2 of face 1, found '6'"},
-      {"3 3 2 4\n", "3 -1 2 4\n", "t.ply:18:3: expected a vertex index in 0..5 for corner 0 of face 1, found '-1'"},
+      {"3 3 2 4\n", "3 3 2 6\n",
+       "t.ply:18:7: expected a vertex index in 0..5 for corner 2 of face 1, found '6'"},
+      {"3 3 2 4\n", "3 -1 2 4\n",
+       "t.ply:18:3: expected a vertex index in 0..5 for corner 0 of face 1, found '-1'"},
       {"3 3 2 4\n", "3 3 2.0 4\n",
        "t.ply:18:5: expected a vertex index for corner 1 of face 1 (an integer), found '2.0'"},
-      {"3 3 2 4\n", "-3 3 2 4\n", "t.ply:18:1: expected the length of 'vertex_indices' of face 1 (0 or more), found '-3'"},
+      {"3 3 2 4\n", "-3 3 2 4\n",
+       "t.ply:18:1: expected the length of 'vertex_indices' of face 1 (0 or more), found '-3'"},
   };
   for (const Case& c : cases) {
     std::string bytes = kHouseAscii;
@@ -705,12 +767,14 @@ TEST(PlyReaderErrors, BadValuesNameVertexFaceAndCorner) {
   nan_house[4].y = std::numeric_limits<float>::quiet_NaN();
   std::string bytes = make_ply({vertex_element(nan_house), face_element(kHouseFaces)}, Enc::Little);
   const size_t data = bytes.find("end_header\n") + 11;
-  EXPECT_EQ(ply(bytes).status.message, "t.ply: byte " + std::to_string(data + 4 * 12 + 4) +
-                                           ": expected a finite number for the y coordinate of vertex 4, found nan");
+  EXPECT_EQ(ply(bytes).status.message,
+            "t.ply: byte " + std::to_string(data + 4 * 12 + 4) +
+                ": expected a finite number for the y coordinate of vertex 4, found nan");
   std::string range = make_ply({vertex_element(kHouse), face_element({{0, 1, 2}, {0, 1, 9}})}, Enc::Big);
   const size_t range_data = range.find("end_header\n") + 11;
-  EXPECT_EQ(ply(range).status.message, "t.ply: byte " + std::to_string(range_data + 6 * 12 + 13 + 1 + 8) +
-                                           ": expected a vertex index in 0..5 for corner 2 of face 1, found 9");
+  EXPECT_EQ(ply(range).status.message,
+            "t.ply: byte " + std::to_string(range_data + 6 * 12 + 13 + 1 + 8) +
+                ": expected a vertex index in 0..5 for corner 2 of face 1, found 9");
   Elem strips{"tristrips", {{"int", "vertex_indices", "int"}}, {{{0, 1, 2, -1, 3, -7}}}};
   std::string strip_bytes = make_ply({vertex_element(kHouse), strips}, Enc::Little);
   const size_t strip_data = strip_bytes.find("end_header\n") + 11;
@@ -759,12 +823,15 @@ TEST(OffReader, LayoutsOfHeaderCountsAndComments) {
       // Counts on the header line; no edge count; CR LF.
       "OFF 6 3 0\n0 0 0\n2 0 0\n2 2 0\n0 2 0\n1 3 0\n0.1 -2.5e-3 1e10\n4 0 1 2 3\n3 3 2 4\n5 0 1 2 4 3\n",
       "OFF\n6 3\n0 0 0\n2 0 0\n2 2 0\n0 2 0\n1 3 0\n0.1 -2.5e-3 1e10\n4 0 1 2 3\n3 3 2 4\n5 0 1 2 4 3\n",
-      "OFF\r\n6 3 0\r\n0 0 0\r\n2 0 0\r\n2 2 0\r\n0 2 0\r\n1 3 0\r\n0.1 -2.5e-3 1e10\r\n4 0 1 2 3\r\n3 3 2 4\r\n"
+      "OFF\r\n6 3 0\r\n0 0 0\r\n2 0 0\r\n2 2 0\r\n0 2 0\r\n1 3 0\r\n0.1 -2.5e-3 1e10\r\n4 0 1 2 3\r\n3 3 2 "
+      "4\r\n"
       "5 0 1 2 4 3\r\n",
       // Comments and blank lines everywhere, values spread over lines,
       // face colors after the indices, blanks and tabs.
-      "# made by hand\n\nOFF # the header\n# counts next\n\n 6\t3 0 # edges unused\n0 0 0\n2 0 0 # a comment\n"
-      "\n2 2\n0\n0 2 0\n# between vertices\n1 3 0\n0.1 -2.5e-3 1e10\n4 0 1 2 3 255 0 0\n3 3 2 4 0.5 0.5 0.5 1\n"
+      "# made by hand\n\nOFF # the header\n# counts next\n\n 6\t3 0 # edges unused\n0 0 0\n2 0 0 # a "
+      "comment\n"
+      "\n2 2\n0\n0 2 0\n# between vertices\n1 3 0\n0.1 -2.5e-3 1e10\n4 0 1 2 3 255 0 0\n3 3 2 4 0.5 0.5 0.5 "
+      "1\n"
       "5 0 1 2 4 3 7\n# the end\n\n",
   };
   for (const std::string& f : files) {
@@ -797,7 +864,8 @@ TEST(OffReader, NormalsColorsAndTextureCoordinates) {
   ASSERT_TRUE(stcn.status.ok()) << stcn.status.message;
   EXPECT_DOC(stcn.doc, uv);
   EXPECT_EQ(off("STCOFF\n1 0\n0 0 0 1.00000\n").status.message,
-            "t.off:3:14: expected the texture coordinates (s t) of vertex 0 at the end of its line, found end of line");
+            "t.off:3:14: expected the texture coordinates (s t) of vertex 0 at the end of its line, found "
+            "end of line");
 }
 
 TEST(OffReader, ShortFacesAreSkippedAndDegenerateTrianglesDropped) {
@@ -812,16 +880,19 @@ TEST(OffReader, ShortFacesAreSkippedAndDegenerateTrianglesDropped) {
 TEST(OffReaderErrors, UnsupportedVariantsAreRefusedClearly) {
   Result binary = off("OFF BINARY\n");
   EXPECT_EQ(binary.status.code, Status::Code::Unsupported);
-  EXPECT_EQ(binary.status.message, "t.off:1:5: expected ASCII OFF, found 'BINARY' (binary OFF is not supported; "
-                                   "convert the file to ASCII OFF or PLY)");
+  EXPECT_EQ(binary.status.message,
+            "t.off:1:5: expected ASCII OFF, found 'BINARY' (binary OFF is not supported; "
+            "convert the file to ASCII OFF or PLY)");
   Result four = off("4OFF\n1 0 0\n0 0 0 1\n");
   EXPECT_EQ(four.status.code, Status::Code::Unsupported);
-  EXPECT_EQ(four.status.message,
-            "t.off:1:1: expected [ST][C][N]OFF, found '4OFF' (4OFF, homogeneous coordinates, is not supported)");
+  EXPECT_EQ(
+      four.status.message,
+      "t.off:1:1: expected [ST][C][N]OFF, found '4OFF' (4OFF, homogeneous coordinates, is not supported)");
   Result n = off("nOFF\n2\n1 0 0\n0 0\n");
   EXPECT_EQ(n.status.code, Status::Code::Unsupported);
-  EXPECT_EQ(n.status.message, "t.off:1:1: expected [ST][C][N]OFF, found 'nOFF' (nOFF, a vertex dimension other "
-                              "than 3, is not supported)");
+  EXPECT_EQ(n.status.message,
+            "t.off:1:1: expected [ST][C][N]OFF, found 'nOFF' (nOFF, a vertex dimension other "
+            "than 3, is not supported)");
   EXPECT_EQ(off("ply\n").status.message, "t.off:1:1: expected an OFF header ([ST][C][N]OFF), found 'ply'");
   EXPECT_EQ(off("").status.message, "t.off:1:1: expected an OFF header ([ST][C][N]OFF), found end of file");
 }
@@ -833,17 +904,20 @@ TEST(OffReaderErrors, CountsBeyondTheBytesAreRefusedBeforeAllocating) {
   g_largest_allocation = 0;
   // After the counts line, 26 bytes: 9 numbers of the vertices take 18,
   // 8 remain for faces of at least one number (2 bytes) each.
-  EXPECT_EQ(off(small).status.message, "t.off:2:3: expected a face count the data can hold (at most 4: 1 number each "
-                                       "at least, 2 bytes per number, 8 bytes left), found '1000000'");
+  EXPECT_EQ(off(small).status.message,
+            "t.off:2:3: expected a face count the data can hold (at most 4: 1 number each "
+            "at least, 2 bytes per number, 8 bytes left), found '1000000'");
   EXPECT_LT(g_largest_allocation, size_t(64 * 1024));
   g_largest_allocation = 0;
   EXPECT_EQ(off("OFF\n5000000000 1 0\n0 0 0\n").status.message,
             "t.off:2:1: expected at most 4294967295 vertices (AAM indices are 32-bit), found '5000000000'");
   EXPECT_EQ(off("STOFF\n2 1 0\n0 0 0 0 0\n").status.message,
-            "t.off:2:1: expected a vertex count the data can hold (at most 1: 5 numbers each, 2 bytes per number at "
+            "t.off:2:1: expected a vertex count the data can hold (at most 1: 5 numbers each, 2 bytes per "
+            "number at "
             "least, 11 bytes left), found '2'");
   EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n").status.message,
-            "t.off:6:1: expected the corner count of face 0 that the rest of the file can hold (at most 3 entries in "
+            "t.off:6:1: expected the corner count of face 0 that the rest of the file can hold (at most 3 "
+            "entries in "
             "its 7 bytes), found '1000000000'");
   EXPECT_LT(g_largest_allocation, size_t(64 * 1024));
 }
@@ -856,14 +930,17 @@ TEST(OffReaderErrors, BadValuesAndTruncationNameTheirLocation) {
   // Truncated: the z the file ends before, a face shorter than its count.
   EXPECT_EQ(off("OFF\n3 1 0\n0.000000 0 0\n1.000000 0 0\n0.000000 1\n").status.message,
             "t.off:6:1: expected the z coordinate of vertex 2 (a number), found end of file");
-  EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n").status.message,
-            "t.off:6:1: expected the corner count of face 0 that the rest of the file can hold (at most 2 entries "
-            "in its 5 bytes), found '3'");
+  EXPECT_EQ(
+      off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n").status.message,
+      "t.off:6:1: expected the corner count of face 0 that the rest of the file can hold (at most 2 entries "
+      "in its 5 bytes), found '3'");
   EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1   \n").status.message,
             "t.off:7:1: expected a vertex index for corner 2 of face 0 (an integer), found end of file");
-  EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n").status.message,
-            "t.off:7:1: expected the end of the file after face 0 (the header's counts are used up), found '3'");
-  EXPECT_EQ(off("OFF\n3 -1 0\n").status.message, "t.off:2:3: expected the face count (0 or more), found '-1'");
+  EXPECT_EQ(
+      off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n").status.message,
+      "t.off:7:1: expected the end of the file after face 0 (the header's counts are used up), found '3'");
+  EXPECT_EQ(off("OFF\n3 -1 0\n").status.message,
+            "t.off:2:3: expected the face count (0 or more), found '-1'");
   EXPECT_EQ(off("OFF\n3 1 0 9\n").status.message,
             "t.off:2:7: expected the end of the counts line (vertices faces [edges]), found '9'");
   EXPECT_EQ(off("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", "cloud.off").status.message,
@@ -879,7 +956,8 @@ TEST(PlyOffReaders, EveryPrefixAndByteChangeFailsCleanly) {
       make_ply({vertex_element(kHouse), face_element(kHouseFaces, "uint", "int")}, Enc::Little),
       make_ply({vertex_element(zigzag()), strips}, Enc::Big),
   };
-  const std::vector<std::string> offs = {kHouseOff, "STCOFF\n3 1\n0 0 0 1 0 0 0.5 0.5\n1 0 0 2 1 0\n0 1 0 3 0 1\n3 0 1 2\n"};
+  const std::vector<std::string> offs = {
+      kHouseOff, "STCOFF\n3 1\n0 0 0 1 0 0 0.5 0.5\n1 0 0 2 1 0\n0 1 0 3 0 1\n3 0 1 2\n"};
   size_t inputs = 0;
   auto check = [&](const std::string& bytes, bool is_ply) {
     ++inputs;
@@ -917,7 +995,7 @@ std::optional<std::string> raw_file(const std::string& relative) {
   return path;
 }
 
-#define AAM_REQUIRE_RAW(path, relative)                                                                       \
+#define AAM_REQUIRE_RAW(path, relative)                                                                      \
   auto path = raw_file(relative);                                                                            \
   if (!path)                                                                                                 \
   GTEST_SKIP() << "the shared corpus file data/raw/" << relative                                             \
@@ -950,9 +1028,10 @@ TEST(PlyCorpus, ScansGiveTheirHeaderCounts) {
     const char* file;
     size_t vertices, triangles;
   };
-  const Scan scans[] = {{"draco/testdata/bun_zipper.ply", 35947, 69451},      // ASCII, confidence, intensity
-                        {"meshlab/sample/Laurana50k.ply", 27861, 49954},      // binary, colors with alpha
-                        {"meshlab/sample/rangemaps/lato315.ply", 62702, 120995}}; // a camera element, flags, quality
+  const Scan scans[] = {
+      {"draco/testdata/bun_zipper.ply", 35947, 69451},          // ASCII, confidence, intensity
+      {"meshlab/sample/Laurana50k.ply", 27861, 49954},          // binary, colors with alpha
+      {"meshlab/sample/rangemaps/lato315.ply", 62702, 120995}}; // a camera element, flags, quality
   size_t found = 0;
   for (const Scan& s : scans) {
     SCOPED_TRACE(s.file);

@@ -231,14 +231,7 @@ typedef const aam_plugin_v1* (*aam_plugin_entry_fn)(void);
 /// Declares a plugin's entry point: AAM_DECLARE_PLUGIN("core", &weld_filter(), &normals_filter()).
 /// Arguments after the name are `const aam::Filter*` that live as long as the library.
 #define AAM_DECLARE_PLUGIN(plugin_name, ...)                                                                 \
-  extern "C" __attribute__((visibility("default"))) const aam_plugin_v1* aam_plugin_entry(void) {            \
-    static const aam::Filter* const filters[] = {__VA_ARGS__};                                               \
-    static const aam_plugin_v1 plugin = {AAM_FILTER_ABI_VERSION,                                             \
-                                         AAMIO_VERSION_NUMBER,                                               \
-                                         aam::build_flags(),                                                 \
-                                         static_cast<uint32_t>(sizeof(aam::Document)),                       \
-                                         plugin_name,                                                        \
-                                         sizeof(filters) / sizeof(filters[0]),                               \
-                                         filters};                                                           \
-    return &plugin;                                                                                          \
-  }
+  namespace {                                                                                                \
+  const aam::Filter* const aam_plugin_filters[] = {__VA_ARGS__};                                             \
+  }                                                                                                          \
+  AAM_DECLARE_PLUGIN_TABLE(plugin_name, aam_plugin_filters)

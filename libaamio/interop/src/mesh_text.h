@@ -10,6 +10,7 @@
 #include <aam/diagnostics.h>
 #include <aam/document.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -228,6 +229,18 @@ inline std::string count_expectation(const std::string& what, uint64_t most, con
          std::to_string(bytes_left) + " bytes left)";
 }
 
+/// What a vertex count must be: AAM indices are 32-bit.
+constexpr uint64_t kMaxVertices = UINT32_MAX;
+constexpr const char* kMaxVerticesText = "at most 4294967295 vertices (AAM indices are 32-bit)";
+
+/// " (2 faces with fewer than 3 corners skipped, 1 triangles with a repeated
+/// vertex dropped)" for a "no faces" message, or "" when nothing was.
+inline std::string skipped_note(const MeshReadStats& stats) {
+  if (!stats.short_faces && !stats.degenerate_triangles) return "";
+  return " (" + std::to_string(stats.short_faces) + " faces with fewer than 3 corners skipped, " +
+         std::to_string(stats.degenerate_triangles) + " triangles with a repeated vertex dropped)";
+}
+
 /// Numbers read from text for a reader, with its messages: "FILE:LINE:COL:
 /// expected X, found Y", Y being the token at the value that failed.
 /// `What` arguments are callables giving the description of the value
@@ -240,8 +253,7 @@ public:
   TextCursor& cursor() { return c_; }
 
   /// The next number (white space and comments before it skipped).
-  template <class What>
-  float real(const What& what) {
+  template <class What> float real(const What& what) {
     c_.skip_space();
     value_ = c_.pos();
     float f;
@@ -249,14 +261,12 @@ public:
     return f;
   }
   /// real(), refusing NaN and infinities (AAM has neither).
-  template <class What>
-  float finite(const What& what) {
+  template <class What> float finite(const What& what) {
     const float f = real(what);
     if (!std::isfinite(f)) fail_value("a finite number for " + what());
     return f;
   }
-  template <class What>
-  int64_t integer(const What& what) {
+  template <class What> int64_t integer(const What& what) {
     c_.skip_space();
     value_ = c_.pos();
     int64_t i;
@@ -266,8 +276,7 @@ public:
   /// The length of a list that must fit in the rest of the text: each
   /// entry needs a separator and at least one byte, so a length is refused
   /// before anything is sized by it.
-  template <class What>
-  uint64_t length(const What& what) {
+  template <class What> uint64_t length(const What& what) {
     const int64_t n = integer(what);
     if (n < 0) fail_value(what() + " (0 or more)");
     const uint64_t most = c_.remaining() / 2;
@@ -277,10 +286,10 @@ public:
     return static_cast<uint64_t>(n);
   }
   /// A vertex index for `what()` ("corner 2 of face 3"), below `vertex_count`.
-  template <class What>
-  uint32_t index(uint64_t vertex_count, const What& what) {
+  template <class What> uint32_t index(uint64_t vertex_count, const What& what) {
     const int64_t v = integer([&] { return "a vertex index for " + what(); });
-    if (v < 0 || static_cast<uint64_t>(v) >= vertex_count) fail_value(index_expectation(vertex_count, what()));
+    if (v < 0 || static_cast<uint64_t>(v) >= vertex_count)
+      fail_value(index_expectation(vertex_count, what()));
     return static_cast<uint32_t>(v);
   }
 
@@ -288,8 +297,9 @@ public:
   [[noreturn]] void fail_value(const std::string& expected) const { fail_at(value_, expected); }
   /// An error at `p`, naming what is there.
   [[noreturn]] void fail_at(const char* p, const std::string& expected) const {
-    throw ReadFailure{Status::Code::InvalidInput, text_position(file_, c_.bytes(), c_.offset_of(p)) + "expected " +
-                                                      expected + ", found " + describe_at(p, c_.end())};
+    throw ReadFailure{Status::Code::InvalidInput, text_position(file_, c_.bytes(), c_.offset_of(p)) +
+                                                      "expected " + expected + ", found " +
+                                                      describe_at(p, c_.end())};
   }
   /// Refuses anything but white space (and comments) from here to the end.
   void expect_end(const std::string& expected) {
@@ -318,6 +328,14 @@ struct MeshData {
   bool has_uv = false;
   std::vector<Vec2> uvs; ///< one per position when has_uv
   std::vector<Triangle> triangles;
+
+  /// Makes room for `n` more triangles, growing geometrically so that many
+  /// small requests (one per strip list) stay linear. Callers bound `n` by
+  /// the bytes left.
+  void reserve_triangles(size_t n) {
+    const size_t need = triangles.size() + n;
+    if (need > triangles.capacity()) triangles.reserve(std::max(need, 2 * triangles.capacity()));
+  }
 
   /// Adds a triangle unless two of its corners are the same vertex (those
   /// are counted in `stats` and dropped).
@@ -401,8 +419,7 @@ inline Document make_document(MeshData&& mesh, const std::string& object_name) {
 
 /// Runs a reader body, turning a ReadFailure into its Status and running
 /// out of memory into an I/O failure: the readers never throw.
-template <class Body>
-Status run_reader(const std::string& file_name, Body&& body) {
+template <class Body> Status run_reader(const std::string& file_name, Body&& body) {
   try {
     body();
     return Status::success();

@@ -8,7 +8,6 @@
 // ReadFailure inside and come back from read_off as a Status.
 #include "off_reader.h"
 
-#include <limits>
 #include <string>
 
 namespace aam::interop {
@@ -31,25 +30,23 @@ public:
     read_counts();
     read_vertices(mesh);
     read_faces(mesh, stats);
-    n_.expect_end(faces_ ? "the end of the file after face " + std::to_string(faces_ - 1) +
-                               " (the header's counts are used up)"
-                         : std::string("the end of the file after the vertices (the header's counts are used up)"));
+    n_.expect_end(
+        faces_ ? "the end of the file after face " + std::to_string(faces_ - 1) +
+                     " (the header's counts are used up)"
+               : std::string("the end of the file after the vertices (the header's counts are used up)"));
     if (mesh.triangles.empty()) {
-      std::string skipped;
-      if (stats.short_faces || stats.degenerate_triangles)
-        skipped = " (" + std::to_string(stats.short_faces) + " faces with fewer than 3 corners skipped, " +
-                  std::to_string(stats.degenerate_triangles) + " triangles with a repeated vertex dropped)";
       throw ReadFailure{Status::Code::InvalidInput, file_ + ": no faces: the header says " +
                                                         std::to_string(vertices_) + " vertices and " +
-                                                        std::to_string(faces_) + " faces" + skipped};
+                                                        std::to_string(faces_) + " faces" +
+                                                        detail::skipped_note(stats)};
     }
   }
 
 private:
   [[noreturn]] void unsupported(const char* at, const std::string& expected, const std::string& why) const {
-    throw ReadFailure{Status::Code::Unsupported,
-                      detail::text_position(file_, bytes_, c_.offset_of(at)) + "expected " + expected +
-                          ", found " + detail::describe_at(at, c_.end()) + " (" + why + ")"};
+    throw ReadFailure{Status::Code::Unsupported, detail::text_position(file_, bytes_, c_.offset_of(at)) +
+                                                     "expected " + expected + ", found " +
+                                                     detail::describe_at(at, c_.end()) + " (" + why + ")"};
   }
 
   /// `[ST][C][N][4][n]OFF [BINARY]`, after any blank and comment lines.
@@ -69,8 +66,7 @@ private:
     const bool four = take("4");
     const bool dimension = take("n");
     if (word.substr(i) != "OFF") n_.fail_at(at, "an OFF header ([ST][C][N]OFF)");
-    if (four)
-      unsupported(at, "[ST][C][N]OFF", "4OFF, homogeneous coordinates, is not supported");
+    if (four) unsupported(at, "[ST][C][N]OFF", "4OFF, homogeneous coordinates, is not supported");
     if (dimension)
       unsupported(at, "[ST][C][N]OFF", "nOFF, a vertex dimension other than 3, is not supported");
     c_.advance(word.size());
@@ -98,8 +94,7 @@ private:
     if (!c_.at_line_end()) count("the edge count (or the end of the counts line)", &edges_at);
     if (!c_.at_line_end()) n_.fail_at(c_.pos(), "the end of the counts line (vertices faces [edges])");
 
-    if (vertices_ > std::numeric_limits<uint32_t>::max())
-      n_.fail_at(vertices_at, "at most 4294967295 vertices (AAM indices are 32-bit)");
+    if (vertices_ > detail::kMaxVertices) n_.fail_at(vertices_at, detail::kMaxVerticesText);
     const uint64_t per_vertex = 3 + (normals_ ? 3 : 0) + (st_ ? 2 : 0);
     const uint64_t left = c_.remaining();
     uint64_t numbers = left / 2;
@@ -110,8 +105,8 @@ private:
                                                         left));
     numbers -= vertices_ * per_vertex;
     if (faces_ > numbers)
-      n_.fail_at(faces_at, detail::count_expectation("face", numbers, "1 number each at least, 2 bytes per number",
-                                                     numbers * 2));
+      n_.fail_at(faces_at, detail::count_expectation(
+                               "face", numbers, "1 number each at least, 2 bytes per number", numbers * 2));
   }
 
   void read_vertices(MeshData& mesh) {
@@ -155,7 +150,7 @@ private:
   }
 
   void read_faces(MeshData& mesh, MeshReadStats& stats) {
-    mesh.triangles.reserve(faces_); // read_counts bounded it by the bytes
+    mesh.reserve_triangles(faces_); // read_counts bounded it by the bytes
     detail::Fan fan;
     for (uint64_t i = 0; i < faces_; ++i) {
       const uint64_t n = n_.length([&] { return "the corner count of face " + std::to_string(i); });
@@ -163,8 +158,8 @@ private:
       if (n < 3) ++stats.short_faces;
       fan.start();
       for (uint64_t k = 0; k < n; ++k) {
-        const uint32_t v =
-            n_.index(vertices_, [&] { return "corner " + std::to_string(k) + " of face " + std::to_string(i); });
+        const uint32_t v = n_.index(
+            vertices_, [&] { return "corner " + std::to_string(k) + " of face " + std::to_string(i); });
         if (n >= 3) fan.add(v, mesh, stats);
       }
       c_.skip_line();

@@ -35,11 +35,11 @@ struct ScalarName {
   Scalar type;
 };
 constexpr ScalarName kScalarNames[] = {
-    {"char", Scalar::Int8},      {"uchar", Scalar::UInt8},     {"short", Scalar::Int16},
-    {"ushort", Scalar::UInt16},  {"int", Scalar::Int32},       {"uint", Scalar::UInt32},
-    {"float", Scalar::Float32},  {"double", Scalar::Float64},  {"int8", Scalar::Int8},
-    {"uint8", Scalar::UInt8},    {"int16", Scalar::Int16},     {"uint16", Scalar::UInt16},
-    {"int32", Scalar::Int32},    {"uint32", Scalar::UInt32},   {"float32", Scalar::Float32},
+    {"char", Scalar::Int8},      {"uchar", Scalar::UInt8},    {"short", Scalar::Int16},
+    {"ushort", Scalar::UInt16},  {"int", Scalar::Int32},      {"uint", Scalar::UInt32},
+    {"float", Scalar::Float32},  {"double", Scalar::Float64}, {"int8", Scalar::Int8},
+    {"uint8", Scalar::UInt8},    {"int16", Scalar::Int16},    {"uint16", Scalar::UInt16},
+    {"int32", Scalar::Int32},    {"uint32", Scalar::UInt32},  {"float32", Scalar::Float32},
     {"float64", Scalar::Float64}};
 constexpr const char* kTypeNames = "a PLY type (char, uchar, short, ushort, int, uint, float, double, int8, "
                                    "uint8, int16, uint16, int32, uint32, float32, float64)";
@@ -88,7 +88,7 @@ enum class Kind : uint8_t { Vertex, Face, Strips, Other };
 struct Property {
   std::string_view name;
   bool list = false;
-  Scalar type = Scalar::Float32;   ///< the value's type; for a list, its entries'
+  Scalar type = Scalar::Float32;     ///< the value's type; for a list, its entries'
   Scalar count_type = Scalar::UInt8; ///< lists only
   Role role = Role::Skip;
   size_t offset = 0;      ///< of the token after `property` (the type or `list`), for messages
@@ -182,7 +182,8 @@ public:
         } else {
           p.type_offset = p.offset;
         }
-        if (!find_scalar(type, &p.type)) fail(p.type_offset, p.list ? kTypeNames : "'list' or " + std::string(kTypeNames));
+        if (!find_scalar(type, &p.type))
+          fail(p.type_offset, p.list ? kTypeNames : "'list' or " + std::string(kTypeNames));
         size_t name_at = 0;
         p.name = next_token(&name_at);
         if (p.name.empty()) fail(name_at, "a property name");
@@ -204,14 +205,17 @@ private:
                           describe_at(bytes_.data() + offset, bytes_.data() + bytes_.size())};
   }
 
-  /// Moves to the next line; false at the end of the bytes.
+  /// Moves to the next line; false at the end of the bytes. LF, CR LF and
+  /// a lone CR end a line, as text_position counts them.
   bool next_line() {
     if (next_ >= bytes_.size()) return false;
     const size_t start = next_;
-    const void* nl = std::memchr(bytes_.data() + start, '\n', bytes_.size() - start);
-    size_t end = nl ? static_cast<size_t>(static_cast<const char*>(nl) - bytes_.data()) : bytes_.size();
-    next_ = nl ? end + 1 : end;
-    if (end > start && bytes_[end - 1] == '\r') --end;
+    size_t end = start;
+    while (end < bytes_.size() && bytes_[end] != '\n' && bytes_[end] != '\r')
+      ++end;
+    next_ = end;
+    if (next_ < bytes_.size() && bytes_[next_] == '\r') ++next_;
+    if (next_ < bytes_.size() && bytes_[next_] == '\n') ++next_;
     token_ = start;
     line_end_ = end;
     return true;
@@ -264,7 +268,7 @@ std::string element_summary(const Header& h) {
   return s.empty() ? "none" : s;
 }
 
-/// "'x' (float), 'red' (uchar list)", or "no properties".
+/// "properties 'x' (float), 'k' (list of uchar)", or "no properties".
 std::string property_summary(const Element& e) {
   std::string s;
   for (const Property& p : e.properties) {
@@ -284,10 +288,12 @@ std::string property_summary(const Element& e) {
 /// minimum record sizes; refuses layouts the reader cannot use.
 void assign_roles(Header& h, std::string_view bytes, const std::string& file) {
   auto fail = [&](size_t offset, const std::string& expected, const std::string& found) {
-    throw ReadFailure{Status::Code::InvalidInput,
-                      detail::text_position(file, bytes, offset) + "expected " + expected + ", found " + found};
+    throw ReadFailure{Status::Code::InvalidInput, detail::text_position(file, bytes, offset) + "expected " +
+                                                      expected + ", found " + found};
   };
-  auto token_at = [&](size_t offset) { return describe_at(bytes.data() + offset, bytes.data() + bytes.size()); };
+  auto token_at = [&](size_t offset) {
+    return describe_at(bytes.data() + offset, bytes.data() + bytes.size());
+  };
   bool have_faces = false, have_strips = false;
   for (Element& e : h.elements) {
     for (const Property& p : e.properties) {
@@ -301,15 +307,14 @@ void assign_roles(Header& h, std::string_view bytes, const std::string& file) {
       h.vertex = &e;
       bool u = false, v = false;
       for (Property& p : e.properties) {
-        const Role role = p.name == "x"                ? Role::X
-                          : p.name == "y"              ? Role::Y
-                          : p.name == "z"              ? Role::Z
-                          : is_u_name(p.name) && !u    ? Role::U
-                          : is_v_name(p.name) && !v    ? Role::V
-                                                       : Role::Skip;
+        const Role role = p.name == "x"             ? Role::X
+                          : p.name == "y"           ? Role::Y
+                          : p.name == "z"           ? Role::Z
+                          : is_u_name(p.name) && !u ? Role::U
+                          : is_v_name(p.name) && !v ? Role::V
+                                                    : Role::Skip;
         if (role == Role::Skip) continue;
-        if (p.list)
-          fail(p.offset, "a scalar property " + quoted(p.name) + " on element 'vertex'", "a list");
+        if (p.list) fail(p.offset, "a scalar property " + quoted(p.name) + " on element 'vertex'", "a list");
         p.role = role;
         u = u || role == Role::U;
         v = v || role == Role::V;
@@ -325,7 +330,8 @@ void assign_roles(Header& h, std::string_view bytes, const std::string& file) {
           if (p.role == Role::U || p.role == Role::V) p.role = Role::Skip;
     } else if (e.name == "face" || e.name == "tristrips") {
       const bool strips = e.name == "tristrips";
-      if (strips ? have_strips : have_faces) fail(e.name_offset, "a single " + quoted(e.name) + " element", "a second one");
+      if (strips ? have_strips : have_faces)
+        fail(e.name_offset, "a single " + quoted(e.name) + " element", "a second one");
       (strips ? have_strips : have_faces) = true;
       e.kind = strips ? Kind::Strips : Kind::Face;
       Property* indices = nullptr;
@@ -334,13 +340,13 @@ void assign_roles(Header& h, std::string_view bytes, const std::string& file) {
           indices = &p;
           break;
         }
-      const std::string layout = "a property 'list <integer type> <integer type> vertex_indices' on element " +
-                                 quoted(e.name);
+      const std::string layout =
+          "a property 'list <integer type> <integer type> vertex_indices' on element " + quoted(e.name);
       if (!indices) fail(e.name_offset, layout, property_summary(e));
       if (!indices->list) fail(indices->offset, layout, "a scalar " + token_at(indices->offset));
       if (!is_integer(indices->type))
-        fail(indices->type_offset, "an integer type for the entries of " + quoted(indices->name) + " on " +
-                                       quoted(e.name),
+        fail(indices->type_offset,
+             "an integer type for the entries of " + quoted(indices->name) + " on " + quoted(e.name),
              token_at(indices->type_offset));
       indices->role = Role::Indices;
     }
@@ -351,9 +357,8 @@ void assign_roles(Header& h, std::string_view bytes, const std::string& file) {
   if (!have_faces && !have_strips)
     throw ReadFailure{Status::Code::InvalidInput, file + ": no faces: elements are " + element_summary(h) +
                                                       "; faces are read from 'face' or 'tristrips'"};
-  if (h.vertex->count > std::numeric_limits<uint32_t>::max())
-    fail(h.vertex->count_offset, "at most 4294967295 vertices (AAM indices are 32-bit)",
-         token_at(h.vertex->count_offset));
+  if (h.vertex->count > detail::kMaxVertices)
+    fail(h.vertex->count_offset, detail::kMaxVerticesText, token_at(h.vertex->count_offset));
 }
 
 /// Refuses a count the rest of the file cannot hold, before anything is
@@ -394,39 +399,27 @@ std::string record_name(const Element& e, uint64_t i) {
   return "element " + quoted(e.name) + " " + std::to_string(i);
 }
 
-
 /// ASCII data: numbers separated by white space, any layout of lines.
 class AsciiSource {
 public:
-  AsciiSource(std::string_view bytes, size_t start, const std::string& file) : n_(bytes, start, false, file) {}
+  AsciiSource(std::string_view bytes, size_t start, const std::string& file)
+      : n_(bytes, start, false, file) {}
 
   void start_record(const Element&, uint64_t) {}
 
-  template <class What>
-  float real(Scalar, const What& what) {
-    return n_.real(what);
-  }
-  template <class What>
-  int64_t integer(Scalar, const What& what) {
-    return n_.integer(what);
-  }
+  template <class What> float real(Scalar, const What& what) { return n_.real(what); }
+  template <class What> int64_t integer(Scalar, const What& what) { return n_.integer(what); }
   /// Skipped values must still be numbers: anything else means the lines do
   /// not hold what the header says, and reading on would misplace values.
-  template <class What>
-  void skip_scalar(Scalar, const What& what) {
-    n_.real(what);
-  }
-  template <class What>
-  uint64_t list_length(const Property&, const What& what) {
+  template <class What> void skip_scalar(Scalar, const What& what) { n_.real(what); }
+  template <class What> uint64_t list_length(const Property&, const What& what) {
     return n_.length([&] { return "the length of " + what(); });
   }
-  template <class What>
-  void skip_entries(Scalar t, uint64_t n, const What& what) {
+  template <class What> void skip_entries(Scalar t, uint64_t n, const What& what) {
     for (uint64_t k = 0; k < n; ++k)
       skip_scalar(t, what);
   }
-  template <class What>
-  void skip_fixed(const Element& e, const What& what) {
+  template <class What> void skip_fixed(const Element& e, const What& what) {
     for (uint64_t i = 0; i < e.count; ++i)
       for (const Property& p : e.properties)
         skip_scalar(p.type, [&] { return what(p, i); });
@@ -445,19 +438,18 @@ private:
 constexpr bool kHostBigEndian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
 
 /// Binary data of either endianness.
-template <bool kBigEndian>
-class BinarySource {
+template <bool kBigEndian> class BinarySource {
 public:
   BinarySource(std::string_view bytes, size_t start, const std::string& file)
       : begin_(bytes.data()), p_(bytes.data() + start), end_(bytes.data() + bytes.size()), file_(file) {}
 
   void start_record(const Element& e, uint64_t i) {
     if (remaining() < e.stride)
-      fail_short(e.stride, [&] { return record_name(e, i); }, e.fixed ? "" : "at least ");
+      fail_short(
+          e.stride, [&] { return record_name(e, i); }, e.fixed ? "" : "at least ");
   }
 
-  template <class What>
-  float real(Scalar t, const What& what) {
+  template <class What> float real(Scalar t, const What& what) {
     take(t, what);
     switch (t) {
     case Scalar::Float32: {
@@ -466,39 +458,32 @@ public:
       std::memcpy(&f, &u, 4);
       return f;
     }
-    case Scalar::Float64: return static_cast<float>(as_double(value_));
+    case Scalar::Float64: return to_float(as_double(value_));
     default: return static_cast<float>(as_int(value_, t));
     }
   }
-  template <class What>
-  int64_t integer(Scalar t, const What& what) {
+  template <class What> int64_t integer(Scalar t, const What& what) {
     take(t, what);
     return as_int(value_, t);
   }
-  template <class What>
-  void skip_scalar(Scalar t, const What& what) {
-    take(t, what);
-  }
-  template <class What>
-  uint64_t list_length(const Property& p, const What& what) {
+  template <class What> void skip_scalar(Scalar t, const What& what) { take(t, what); }
+  template <class What> uint64_t list_length(const Property& p, const What& what) {
     const int64_t n = integer(p.count_type, [&] { return "the length of " + what(); });
     if (n < 0) fail_value("the length of " + what() + " (0 or more)");
     const uint64_t size = scalar_size(p.type);
     if (static_cast<uint64_t>(n) > remaining() / size) {
-      throw ReadFailure{Status::Code::InvalidInput,
-                        detail::byte_position(file_, offset(p_)) + "expected " +
-                            std::to_string(static_cast<uint64_t>(n) * size) + " bytes for the " +
-                            std::to_string(n) + " entries of " + what() + ", found " +
-                            std::to_string(remaining()) + " (the file ends)"};
+      throw ReadFailure{Status::Code::InvalidInput, detail::byte_position(file_, offset(p_)) + "expected " +
+                                                        std::to_string(static_cast<uint64_t>(n) * size) +
+                                                        " bytes for the " + std::to_string(n) +
+                                                        " entries of " + what() + ", found " +
+                                                        std::to_string(remaining()) + " (the file ends)"};
     }
     return static_cast<uint64_t>(n);
   }
-  template <class What>
-  void skip_entries(Scalar t, uint64_t n, const What&) {
+  template <class What> void skip_entries(Scalar t, uint64_t n, const What&) {
     p_ += n * scalar_size(t); // list_length checked the room
   }
-  template <class What>
-  void skip_fixed(const Element& e, const What&) {
+  template <class What> void skip_fixed(const Element& e, const What&) {
     p_ += e.count * e.stride; // check_counts checked the room
   }
 
@@ -515,16 +500,14 @@ private:
   size_t remaining() const { return static_cast<size_t>(end_ - p_); }
   size_t offset(const char* p) const { return static_cast<size_t>(p - begin_); }
 
-  template <class What>
-  [[noreturn]] void fail_short(size_t n, const What& what, const char* at_least) const {
-    throw ReadFailure{Status::Code::InvalidInput,
-                      detail::byte_position(file_, offset(p_)) + "expected " + at_least + std::to_string(n) +
-                          " bytes of " + what() + ", found " + std::to_string(remaining()) +
-                          " (the file ends)"};
+  template <class What> [[noreturn]] void fail_short(size_t n, const What& what, const char* at_least) const {
+    throw ReadFailure{Status::Code::InvalidInput, detail::byte_position(file_, offset(p_)) + "expected " +
+                                                      at_least + std::to_string(n) + " bytes of " + what() +
+                                                      ", found " + std::to_string(remaining()) +
+                                                      " (the file ends)"};
   }
 
-  template <class What>
-  void take(Scalar t, const What& what) {
+  template <class What> void take(Scalar t, const What& what) {
     const size_t n = scalar_size(t);
     if (remaining() < n) fail_short(n, what, "");
     value_ = p_;
@@ -532,8 +515,7 @@ private:
     p_ += n;
   }
 
-  template <class T>
-  static T load(const char* p) {
+  template <class T> static T load(const char* p) {
     T v;
     std::memcpy(&v, p, sizeof(T));
     if constexpr (kSwap) {
@@ -557,15 +539,20 @@ private:
     case Scalar::UInt16: return load<uint16_t>(p);
     case Scalar::Int32: return static_cast<int32_t>(load<uint32_t>(p));
     case Scalar::UInt32: return load<uint32_t>(p);
-    case Scalar::Float32: {
-      const uint32_t u = load<uint32_t>(p);
-      float f;
-      std::memcpy(&f, &u, 4);
-      return static_cast<int64_t>(f);
-    }
-    case Scalar::Float64: return static_cast<int64_t>(as_double(p));
+    case Scalar::Float32:
+    case Scalar::Float64: break; // not reached: the header makes lengths and indices integers
     }
     return 0;
+  }
+  /// A double as the nearest float, as IEEE rounding gives it: infinity
+  /// from the midpoint between the largest float and 2^128 on (the caller
+  /// refuses it), without an out-of-range conversion, which C++ leaves
+  /// undefined.
+  static float to_float(double d) {
+    constexpr double kOverflow = 0x1.ffffffp+127;
+    if (d >= kOverflow) return std::numeric_limits<float>::infinity();
+    if (d <= -kOverflow) return -std::numeric_limits<float>::infinity();
+    return static_cast<float>(d);
   }
 
   /// The last value read, as a number.
@@ -597,8 +584,7 @@ private:
 // ---- the data ---------------------------------------------------------------------
 
 /// Reads every element in file order from one source.
-template <class Source>
-class DataReader {
+template <class Source> class DataReader {
 public:
   DataReader(Source& src, const Header& h, MeshData& mesh, MeshReadStats& stats)
       : src_(src), h_(h), mesh_(mesh), stats_(stats), vertex_count_(h.vertex->count) {}
@@ -631,7 +617,8 @@ private:
   }
 
   float finite(const Property& p, uint64_t i, const char* what) {
-    const float f = src_.real(p.type, [&] { return std::string("the ") + what + " of vertex " + std::to_string(i); });
+    const float f =
+        src_.real(p.type, [&] { return std::string("the ") + what + " of vertex " + std::to_string(i); });
     if (!std::isfinite(f))
       src_.fail_value(std::string("a finite number for the ") + what + " of vertex " + std::to_string(i));
     return f;
@@ -661,19 +648,17 @@ private:
   }
 
   /// A vertex index, checked against the vertex count.
-  template <class What>
-  uint32_t index(const Property& p, const What& what) {
+  template <class What> uint32_t index(const Property& p, const What& what) {
     const int64_t v = src_.integer(p.type, [&] { return "a vertex index for " + what(); });
     if (v < 0 || static_cast<uint64_t>(v) >= vertex_count_) fail_range(what);
     return static_cast<uint32_t>(v);
   }
-  template <class What>
-  [[noreturn]] void fail_range(const What& what) {
+  template <class What> [[noreturn]] void fail_range(const What& what) {
     src_.fail_value(detail::index_expectation(vertex_count_, what()));
   }
 
   void read_faces(const Element& e) {
-    mesh_.triangles.reserve(mesh_.triangles.size() + e.count); // bounded by the bytes
+    mesh_.reserve_triangles(e.count); // check_counts bounded it by the bytes
     detail::Fan fan;
     for (uint64_t i = 0; i < e.count; ++i) {
       src_.start_record(e, i);
@@ -682,7 +667,8 @@ private:
           skip(prop, e, i);
           continue;
         }
-        const uint64_t n = src_.list_length(prop, [&] { return quoted(prop.name) + " of face " + std::to_string(i); });
+        const uint64_t n =
+            src_.list_length(prop, [&] { return quoted(prop.name) + " of face " + std::to_string(i); });
         ++stats_.faces;
         if (n < 3) ++stats_.short_faces;
         fan.start();
@@ -703,9 +689,10 @@ private:
           skip(prop, e, i);
           continue;
         }
-        const uint64_t n =
-            src_.list_length(prop, [&] { return quoted(prop.name) + " of tristrips list " + std::to_string(i); });
+        const uint64_t n = src_.list_length(
+            prop, [&] { return quoted(prop.name) + " of tristrips list " + std::to_string(i); });
         ++stats_.strips;
+        if (n >= 3) mesh_.reserve_triangles(n - 2); // list_length bounded it by the bytes
         const int64_t restart = unsigned_max(prop.type);
         uint64_t position = 0; // in the current strip
         uint32_t a = 0, b = 0;
@@ -736,6 +723,9 @@ private:
   }
 
   void skip_element(const Element& e) {
+    // An element without properties holds no bytes, whatever its count
+    // (which check_counts cannot bound): nothing to loop over.
+    if (e.properties.empty()) return;
     if (e.fixed) {
       src_.skip_fixed(e, [&](const Property& p, uint64_t i) { return property_of(p, e, i); });
       return;
@@ -754,8 +744,7 @@ private:
   const uint64_t vertex_count_;
 };
 
-template <class Source>
-void read_data(Source src, const Header& h, MeshData& mesh, MeshReadStats& stats) {
+template <class Source> void read_data(Source src, const Header& h, MeshData& mesh, MeshReadStats& stats) {
   DataReader<Source>(src, h, mesh, stats).run();
 }
 
@@ -779,12 +768,9 @@ Status read_ply(std::string_view bytes, const std::string& file_name, const std:
       break;
     }
     if (mesh.triangles.empty()) {
-      std::string skipped;
-      if (counts.short_faces || counts.degenerate_triangles)
-        skipped = " (" + std::to_string(counts.short_faces) + " faces with fewer than 3 corners skipped, " +
-                  std::to_string(counts.degenerate_triangles) + " triangles with a repeated vertex dropped)";
-      throw ReadFailure{Status::Code::InvalidInput, file_name + ": no faces: elements are " + element_summary(h) +
-                                                        "; faces are read from 'face' or 'tristrips'" + skipped};
+      throw ReadFailure{Status::Code::InvalidInput,
+                        file_name + ": no faces: elements are " + element_summary(h) +
+                            "; faces are read from 'face' or 'tristrips'" + detail::skipped_note(counts)};
     }
     *doc = detail::make_document(std::move(mesh), object_name);
     if (stats) *stats = counts;
