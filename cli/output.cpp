@@ -1,6 +1,8 @@
 // Output path checks (see output.h).
 #include "output.h"
 
+#include <aam/aamio.h>
+
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -15,9 +17,12 @@ bool same_file(const std::string& in, const std::string& out) {
 }
 
 Status check_output_path(const std::string& out) {
+  // The same rules as the write itself (resolve_output), so that a target
+  // that cannot be written fails before any input is read.
+  std::string target;
+  if (Status s = resolve_output(out, &target); !s.ok()) return s;
   std::error_code ec;
-  if (fs::is_directory(out, ec)) return Status::io(out + ": is a directory");
-  fs::path parent = fs::path(out).parent_path();
+  fs::path parent = fs::path(target).parent_path();
   if (parent.empty()) parent = ".";
   if (!fs::exists(parent, ec))
     return Status::io(out + ": the directory " + parent.string() + " does not exist");

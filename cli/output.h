@@ -13,8 +13,10 @@ namespace aam::cli {
 /// links and different spellings of one path count).
 bool same_file(const std::string& in, const std::string& out);
 
-/// Checks that `out` can be the target of an atomic write: its directory
-/// exists and `out` is not a directory. An I/O Status otherwise, naming `out`.
+/// Checks that `out` can be the target of an atomic write: it is a regular
+/// file, absent, or a symbolic link to a regular file (written through, see
+/// aam::resolve_output), and the directory it lands in exists. An I/O Status
+/// otherwise, naming `out`.
 Status check_output_path(const std::string& out);
 
 } // namespace aam::cli

@@ -28,9 +28,11 @@ aam_test(test_data_files SOURCES test_data_files.cpp LIBS aamio)
 aam_test(test_queries SOURCES test_queries.cpp LIBS aamio)
 aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_interop)
 aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_interop)
-aam_test(test_cli SOURCES test_cli.cpp LIBS aamio nlohmann_json::nlohmann_json)
+aam_test(test_cli SOURCES test_cli.cpp LIBS aamio aam_clitest nlohmann_json::nlohmann_json)
+aam_test(test_cli_files SOURCES test_cli_files.cpp LIBS aam_clitest)
 # The CLI tests run the real binary.
 add_dependencies(test_cli aamopt)
+add_dependencies(test_cli_files aamopt aam_test_plugins)
 
 # Filters: the algorithms are called directly (aam_filters); the host and
 # the plugin loading are tested through aam_host.

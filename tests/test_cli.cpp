@@ -5,6 +5,7 @@
 // Expected values come from reading the inputs by other means (grep/awk
 // counts noted beside each, or documents written here by hand), never from
 // aamopt's own output.
+#include "cli_run.h"
 #include "test_paths.h"
 
 #include <aam/aamio.h>
@@ -36,152 +37,9 @@ extern char** environ;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace aam::testing;
 
 namespace {
-
-// ---- running aamopt --------------------------------------------------------
-
-struct Outcome {
-  int code = -1; ///< exit code, or -1 when killed by a signal
-  std::string out, err;
-
-  std::vector<std::string> err_lines() const { return lines(err); }
-  std::vector<std::string> out_lines() const { return lines(out); }
-  static std::vector<std::string> lines(const std::string& s) {
-    std::vector<std::string> v;
-    std::istringstream in(s);
-    for (std::string l; std::getline(in, l);)
-      v.push_back(l);
-    return v;
-  }
-};
-
-std::string aamopt() {
-  return aam::testing::binary_dir() + "/aamopt";
-}
-
-/// Runs aamopt with `args`, capturing stdout and stderr. `env` entries
-/// (`NAME=value`) replace or add to this process's environment.
-Outcome run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
-  Outcome result;
-  int out_pipe[2], err_pipe[2];
-  if (::pipe(out_pipe) != 0 || ::pipe(err_pipe) != 0) {
-    ADD_FAILURE() << "pipe: " << std::strerror(errno);
-    return result;
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
-  for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]})
-    posix_spawn_file_actions_addclose(&actions, fd);
-
-  std::string program = aamopt();
-  std::vector<char*> argv;
-  argv.push_back(program.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-
-  std::vector<std::string> env_copy = env;
-  std::vector<char*> envp;
-  for (char** e = environ; *e; ++e) {
-    std::string entry = *e;
-    bool replaced = std::any_of(env.begin(), env.end(), [&](const std::string& o) {
-      return entry.compare(0, o.find('=') + 1, o, 0, o.find('=') + 1) == 0;
-    });
-    if (!replaced) envp.push_back(*e);
-  }
-  for (std::string& e : env_copy)
-    envp.push_back(e.data());
-  envp.push_back(nullptr);
-
-  pid_t pid = -1;
-  int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  if (spawned != 0) {
-    ADD_FAILURE() << "cannot run " << program << ": " << std::strerror(spawned);
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
-    return result;
-  }
-
-  // Read both pipes until both close, so a full pipe never blocks the child.
-  std::array<pollfd, 2> fds{{{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}}};
-  std::string* sinks[2] = {&result.out, &result.err};
-  int open_count = 2;
-  while (open_count > 0) {
-    if (::poll(fds.data(), fds.size(), -1) < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    for (size_t i = 0; i < fds.size(); ++i) {
-      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      char buf[65536];
-      ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
-      if (n > 0) {
-        sinks[i]->append(buf, static_cast<size_t>(n));
-      } else if (n == 0 || errno != EINTR) {
-        ::close(fds[i].fd);
-        fds[i].fd = -1;
-        --open_count;
-      }
-    }
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
-std::string describe(const Outcome& r) {
-  return "exit " + std::to_string(r.code) + "\n--- stdout:\n" + r.out + "--- stderr:\n" + r.err;
-}
-
-// ---- files -----------------------------------------------------------------
-
-/// A fresh directory, removed with its contents at the end of the test.
-class TempDir {
-public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "aamopt-test-XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    // Read-only directories made by a test must become writable to go.
-    for (auto it = fs::recursive_directory_iterator(path_, ec);
-         !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-      if (it->is_directory(ec)) fs::permissions(it->path(), fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
-private:
-  fs::path path_;
-};
-
-void write_file(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  ASSERT_TRUE(out.good()) << path;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Text with LF line ends written as CR LF, like the exporters.
 std::string crlf(const std::string& lf) {

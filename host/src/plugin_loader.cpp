@@ -2,7 +2,11 @@
 #include <aam/host/plugin_loader.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <cstdlib>
 #include <dlfcn.h>
 #include <filesystem>
@@ -97,6 +101,18 @@ std::string flags_text(uint32_t flags) {
   return hex(flags) + " (" + words + ")";
 }
 
+/// Why a plugin directory or library may not be trusted, or "": it must be
+/// owned by root or by the user running aamopt, and not writable by others
+/// (as ld.so and Python's site rules refuse such places): dlopen runs a
+/// library's initializers before its table can be checked, so a file anyone
+/// could have put there never gets opened.
+std::string untrusted(const struct stat& st) {
+  if (st.st_uid != 0 && st.st_uid != ::geteuid())
+    return "is owned by another user (uid " + std::to_string(st.st_uid) + ")";
+  if (st.st_mode & S_IWOTH) return "is writable by every user";
+  return {};
+}
+
 bool is_plugin_file_name(const std::string& name) {
   static const std::string prefix = "aamopt_filter_", suffix = ".so";
   return name.size() > prefix.size() + suffix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
@@ -128,6 +144,26 @@ std::string check_plugin(const aam_plugin_v1& plugin) {
 }
 
 bool load_plugin(const std::string& path, FilterRegistry& registry, std::vector<LoadMessage>& messages) {
+  // A regular file we may trust, looked at without blocking (a FIFO named
+  // like a plugin would otherwise hang dlopen's open).
+  {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) {
+      messages.push_back({path, std::string("cannot load: ") + std::strerror(errno)});
+      return false;
+    }
+    struct stat st {};
+    const bool ok = ::fstat(fd, &st) == 0;
+    ::close(fd);
+    if (!ok || !S_ISREG(st.st_mode)) {
+      messages.push_back({path, "not a regular file; not loaded"});
+      return false;
+    }
+    if (std::string why = untrusted(st); !why.empty()) {
+      messages.push_back({path, why + "; not loaded (a plugin runs with aamopt's rights)"});
+      return false;
+    }
+  }
   // note: RTLD_LOCAL keeps one plugin's symbols from satisfying another's
   // (two plugins may both define a helper `weld`); RTLD_NOW reports a
   // missing symbol here, as one message, instead of killing the process
@@ -178,9 +214,20 @@ void load_plugins(const std::vector<PluginDirectory>& directories, FilterRegistr
   std::vector<std::string> loaded; // canonical paths, so a symbolic link does not load a file twice
   for (const PluginDirectory& dir : directories) {
     std::error_code ec;
-    if (!fs::is_directory(dir.path, ec)) {
+    if (dir.from_env && !fs::path(dir.path).is_absolute()) {
+      // note: a relative entry would search wherever aamopt happens to be
+      // started, e.g. a downloaded asset folder.
+      messages.push_back({dir.path, "AAMOPT_PLUGIN_PATH entries must be absolute paths; not searched"});
+      continue;
+    }
+    struct stat st {};
+    if (::stat(dir.path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
       if (dir.from_env)
         messages.push_back({dir.path, "AAMOPT_PLUGIN_PATH names this directory, which does not exist"});
+      continue;
+    }
+    if (std::string why = untrusted(st); !why.empty()) {
+      messages.push_back({dir.path, "plugin directory " + why + "; not searched"});
       continue;
     }
     std::vector<std::string> names;

@@ -31,17 +31,75 @@ void advise_huge_pages(char* data, size_t size) {
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+/// What a file of `mode` is, for messages.
+const char* kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISLNK(mode)) return "a symbolic link";
+  return "not a regular file";
+}
+
 } // namespace
 
+Status resolve_output(const std::string& path, std::string* target) {
+  // note: links are followed one at a time (lstat + readlink) rather than
+  // with realpath(), which needs the final file to exist and resolves every
+  // directory link on the way too: only the last component's links decide
+  // where the new file goes.
+  std::string at = path;
+  for (int hops = 0;; ++hops) {
+    struct stat st {};
+    if (::lstat(at.c_str(), &st) != 0) {
+      if (errno != ENOENT) return Status::io(path + ": cannot look at the file: " + std::strerror(errno));
+      if (at != path)
+        return Status::io(path + ": is a symbolic link to " + at +
+                          ", which does not exist; refusing to write through a dangling link");
+      *target = at;
+      return Status::success();
+    }
+    if (S_ISREG(st.st_mode)) {
+      *target = at;
+      return Status::success();
+    }
+    if (!S_ISLNK(st.st_mode))
+      return Status::io(path + ": is " + kind_of(st.st_mode) + (at != path ? " (through a symbolic link)" : "") +
+                        "; only a regular file is replaced");
+    if (hops >= 40) return Status::io(path + ": too many levels of symbolic links");
+    char buf[4096];
+    const ssize_t n = ::readlink(at.c_str(), buf, sizeof buf);
+    if (n < 0 || n == static_cast<ssize_t>(sizeof buf))
+      return Status::io(path + ": cannot read the symbolic link: " + std::strerror(errno));
+    std::string link(buf, static_cast<size_t>(n));
+    if (link.empty() || link[0] != '/') {
+      const size_t slash = at.find_last_of('/');
+      if (slash != std::string::npos) link = at.substr(0, slash + 1) + link;
+    }
+    at = std::move(link);
+  }
+}
+
+Status check_regular_input(const std::string& path, int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return Status::io(path + ": cannot read the file: " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) return Status::io(path + ": is " + std::string(kind_of(st.st_mode)) + ", not a regular file");
+  return Status::success();
+}
+
 std::optional<std::string> read_bytes(const std::string& path, std::string* error) {
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // note: O_NONBLOCK, so that opening a FIFO returns at once (a blocking
+  // open waits for a writer forever); what is not a regular file is then
+  // refused before a byte is read. Regular files ignore the flag.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) {
     if (error) *error = std::strerror(errno);
     return std::nullopt;
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    if (error) *error = S_ISDIR(st.st_mode) ? "a directory" : "not a regular file";
+    if (error) *error = std::string("it is ") + kind_of(st.st_mode) + ", not a regular file";
     ::close(fd);
     return std::nullopt;
   }
@@ -71,8 +129,10 @@ std::optional<std::string> read_bytes(const std::string& path, std::string* erro
 }
 
 Status write_temporary(const std::string& path, std::string_view bytes, std::string* temporary) {
-  // The temporary lives in the same directory, so rename() is atomic.
-  std::string tmp = path + ".tmp-XXXXXX";
+  std::string target;
+  if (Status s = resolve_output(path, &target); !s.ok()) return s;
+  // The temporary lives in the target's directory, so rename() is atomic.
+  std::string tmp = target + ".tmp-XXXXXX";
   int fd = ::mkstemp(tmp.data());
   if (fd < 0) return Status::io(path + ": cannot create a temporary file: " + std::strerror(errno));
   size_t done = 0;
@@ -90,7 +150,7 @@ Status write_temporary(const std::string& path, std::string_view bytes, std::str
   // mkstemp makes the file 0600: keep the permissions of the file we replace,
   // or give a new one the usual rw-r--r--.
   struct stat old {};
-  ::fchmod(fd, ::stat(path.c_str(), &old) == 0 ? (old.st_mode & 07777) : 0644);
+  ::fchmod(fd, ::stat(target.c_str(), &old) == 0 ? (old.st_mode & 07777) : 0644);
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     std::string why = std::strerror(errno);
     ::unlink(tmp.c_str());
@@ -101,7 +161,12 @@ Status write_temporary(const std::string& path, std::string_view bytes, std::str
 }
 
 Status rename_temporary(const std::string& temporary, const std::string& path) {
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+  std::string target;
+  if (Status s = resolve_output(path, &target); !s.ok()) {
+    ::unlink(temporary.c_str());
+    return s;
+  }
+  if (::rename(temporary.c_str(), target.c_str()) != 0) {
     std::string why = std::strerror(errno);
     ::unlink(temporary.c_str());
     return Status::io(path + ": cannot replace the file: " + why);

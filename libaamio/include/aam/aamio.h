@@ -91,10 +91,26 @@ Status write_file(const Document& doc, const std::string& path, const WriteOptio
 std::string check_document(const Document& doc);
 
 /// Reads a whole file into memory. Empty optional and `error` set on failure.
+/// Only a regular file is read (after following symbolic links): a FIFO, a
+/// device or a directory is refused at once, never waited on or read
+/// without end.
 std::optional<std::string> read_bytes(const std::string& path, std::string* error);
 
+/// IoError naming `path` unless the file open as `fd` is a regular file.
+Status check_regular_input(const std::string& path, int fd);
+
+/// Where a write to `path` lands: `path` itself when it does not exist or is
+/// a regular file; for a symbolic link, the file it points to (followed to
+/// the end; a relative link against its own directory), so that the link is
+/// kept and its target replaced. IoError naming `path` when the final file
+/// exists and is not a regular file (a device, FIFO, socket or directory is
+/// never replaced), or the link is dangling or loops.
+Status resolve_output(const std::string& path, std::string* target);
+
 /// Writes bytes through a temporary file in the same directory and an atomic
-/// rename. The temporary is removed on failure.
+/// rename. The temporary is removed on failure. The rules of resolve_output
+/// apply: a symbolic link is written through (the target is replaced, the
+/// link kept), and a path that is not a regular file is refused.
 Status write_bytes_atomic(const std::string& path, std::string_view bytes);
 
 /// write_bytes_atomic in two halves, for outputs that must appear together

@@ -61,11 +61,15 @@ void silence_openmesh() {
 }
 
 Status read_mesh_file(const std::string& path, Format format, const std::string& object_name, Document* doc) {
-  // OpenMesh says only "false": find out first whether the file is readable,
-  // so that a missing file is an I/O failure, not an invalid mesh.
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // OpenMesh says only "false": find out first whether the file is readable
+  // and a regular file (non-blocking, so a FIFO does not hang the open), so
+  // that a missing file is an I/O failure, not an invalid mesh, and a device
+  // or a directory never reaches a reader.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return Status::io(path + ": cannot read the file: " + std::strerror(errno));
+  const Status regular = check_regular_input(path, fd);
   ::close(fd);
+  if (!regular.ok()) return regular;
 
   Mesh mesh;
   mesh.request_vertex_texcoords2D();

@@ -63,6 +63,11 @@ std::string check_plugin(const aam_plugin_v1& plugin);
 /// Every problem (the library refused, or one of its filters) appends one
 /// message. Returns true when the table was accepted.
 ///
+/// Before dlopen, which runs the library's initializers, the file must be a
+/// regular file (a FIFO is never opened blocking), owned by root or by the
+/// user running aamopt, and not writable by every user; otherwise it is not
+/// opened at all.
+///
 /// Libraries are never unloaded (no dlclose): the registry holds pointers to
 /// filter objects inside them for the rest of the process, and unloading a
 /// refused one gains nothing but the risk of running its static destructors
@@ -72,7 +77,10 @@ bool load_plugin(const std::string& path, FilterRegistry& registry, std::vector<
 /// Loads every `aamopt_filter_*.so` of each directory: directories in the
 /// order given, files sorted by name (byte order) within a directory, so
 /// which of two filters with the same id wins never depends on the file
-/// system's listing order.
+/// system's listing order. A directory is not searched (one message) when
+/// it is owned by another user or writable by every user, or when it comes
+/// from AAMOPT_PLUGIN_PATH as a relative path (it would depend on the
+/// current directory).
 void load_plugins(const std::vector<PluginDirectory>& directories, FilterRegistry& registry,
                   std::vector<LoadMessage>& messages);
 
