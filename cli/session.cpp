@@ -58,8 +58,9 @@ void finish_output_flags(const OutputOptions& options, OutputFlags& flags) {
 }
 
 const char* session_help() {
-  return "OUT is always AAM: text with CR LF line ends unless --binary or --eol lf is given (as\n"
-         "convert writes), whatever IN's encoding. It is written to a temporary file in OUT's\n"
+  return "OUT is always AAM, written as IN was (a binary file stays binary, text keeps its line\n"
+         "ends) unless --binary or --text says otherwise; --eol and --precision ask for text. It\n"
+         "is written to a temporary file in OUT's\n"
          "directory and renamed over OUT, only once every step has succeeded; IN is never\n"
          "overwritten unless --in-place is given. One line per step goes to stdout\n"
          "(`weld: merged 12 vertices, ...`), then `IN -> OUT (...)`; a progress bar goes to stderr\n"
@@ -83,8 +84,20 @@ struct Targets {
   std::vector<std::string> files; ///< OUT, or one file per level of a chain
   bool chain = false;             ///< several levels: files named by lod_file
   std::string report;             ///< --json REPORT; "-" = stdout; "" = none
-  WriteOptions write;
+  /// Chosen on the command line or in the pipeline; unset: as IN is.
+  std::optional<Encoding> encoding;
+  std::optional<LineEnd> line_end;
+  WriteOptions write; ///< complete once IN is read (output_encoding)
 };
+
+/// The encoding and line ends of the outputs: as chosen, else as IN was
+/// read (a binary asset stays binary, CR LF text stays CR LF).
+void output_encoding(const Document& in, Targets* targets) {
+  WriteOptions& w = targets->write;
+  w.encoding = targets->encoding.value_or(in.encoding);
+  const LineEnd read = in.encoding == Encoding::Text ? in.line_end : LineEnd::CrLf;
+  w.line_end = targets->line_end.value_or(read);
+}
 
 /// Checks -o, --in-place, --json and the write flags against IN; fills
 /// `targets` or returns the exit code of the first problem (printed).
@@ -138,15 +151,25 @@ int plan_targets(const SessionRequest& request, Targets* targets) {
   }
 
   // Write options: command-line flags, else the pipeline's "output", else
-  // the writer's defaults (text, CR LF, shortest exact numbers).
+  // the input's own encoding and line ends (filled in by output_encoding
+  // once IN is read), with the shortest exact numbers. --eol, --precision
+  // and a pipeline's line_end or precision ask for text.
   WriteOptions& w = targets->write;
-  w.encoding = o.binary ? Encoding::Binary
-               : o.text ? Encoding::Text
-                        : request.output.encoding.value_or(Encoding::Text);
-  if (w.encoding == Encoding::Binary && o.eol_given)
-    return usage_error(cmd, "--eol applies to text output only (binary AAM uses LF)");
-  w.line_end = o.eol_given ? (o.eol == "lf" ? LineEnd::Lf : LineEnd::CrLf)
-                           : request.output.line_end.value_or(LineEnd::CrLf);
+  const bool wants_text = o.eol_given || o.precision_given || request.output.line_end.has_value() ||
+                          request.output.precision.has_value();
+  if (o.binary && (o.eol_given || o.precision_given))
+    return usage_error(cmd, fmt::format("{} applies to text output only (binary AAM uses LF and exact floats)",
+                                        o.eol_given ? "--eol" : "--precision"));
+  if (o.binary)
+    targets->encoding = Encoding::Binary;
+  else if (o.text || (wants_text && !(request.output.encoding == Encoding::Binary)))
+    targets->encoding = Encoding::Text;
+  else
+    targets->encoding = request.output.encoding;
+  if (o.eol_given)
+    targets->line_end = o.eol == "lf" ? LineEnd::Lf : LineEnd::CrLf;
+  else
+    targets->line_end = request.output.line_end;
   w.precision = o.precision_given ? o.precision : request.output.precision.value_or(-1);
 
   std::vector<std::string> checked = targets->files;
@@ -265,6 +288,7 @@ int run_session(const SessionRequest& request) {
   LoadedAam loaded = load_aam(in, false);
   print_diagnostics(stderr, loaded.diagnostics);
   if (!loaded.document) return loaded.exit_code;
+  output_encoding(*loaded.document, &targets);
   host::RunReport report_of;
   report_of.command = request.command;
   report_of.pipeline = request.pipeline;

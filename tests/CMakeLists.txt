@@ -28,6 +28,10 @@ aam_test(test_data_files SOURCES test_data_files.cpp LIBS aamio)
 aam_test(test_queries SOURCES test_queries.cpp LIBS aamio)
 aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_interop)
 aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_interop)
+# The PLY and OFF readers are internal to interop; their test reaches into
+# its sources (and replaces operator new to catch allocations a count asks for).
+aam_test(test_ply_off_readers SOURCES interop/test_ply_off_readers.cpp LIBS aamio_interop)
+target_include_directories(test_ply_off_readers PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
 aam_test(test_cli SOURCES test_cli.cpp LIBS aamio aam_clitest nlohmann_json::nlohmann_json)
 aam_test(test_cli_files SOURCES test_cli_files.cpp LIBS aam_clitest)
 # The CLI tests run the real binary.

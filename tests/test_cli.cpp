@@ -1267,6 +1267,61 @@ TEST(CliOptimize, UsageErrorsExitTwoAndWriteNothing) {
   EXPECT_EQ(read_file(in), kQuad);
 }
 
+TEST(CliOptimize, OutputKeepsTheInputsEncodingUnlessAsked) {
+  TempDir dir;
+  const std::string text_lf = dir / "lf.aam", text_crlf = dir / "crlf.aam", bin = dir / "bin.aam";
+  write_file(text_lf, kQuad);
+  write_file(text_crlf, crlf(kQuad));
+  ASSERT_EQ(run({"convert", text_lf, bin, "--binary", "-q"}).code, 0);
+  auto first_line = [](const std::string& path) {
+    const std::string bytes = read_file(path);
+    return bytes.substr(0, bytes.find('\n') + 1);
+  };
+  // As read: binary stays binary, CR LF stays CR LF, LF stays LF.
+  ASSERT_EQ(run({"optimize", bin, "-o", dir / "o1.aam", "-q"}, kCoreOnly).code, 0);
+  EXPECT_EQ(first_line(dir / "o1.aam"), "BINARY\n");
+  ASSERT_EQ(run({"optimize", text_crlf, "-o", dir / "o2.aam", "-q"}, kCoreOnly).code, 0);
+  EXPECT_EQ(first_line(dir / "o2.aam"), "AAM_MESH\r\n");
+  ASSERT_EQ(run({"optimize", text_lf, "-o", dir / "o3.aam", "-q"}, kCoreOnly).code, 0);
+  EXPECT_EQ(first_line(dir / "o3.aam"), "AAM_MESH\n");
+  // --in-place keeps a binary file binary.
+  const std::string copy = dir / "copy.aam";
+  fs::copy_file(bin, copy);
+  Outcome r = run({"optimize", copy, "--in-place"}, kCoreOnly);
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(first_line(copy), "BINARY\n");
+  EXPECT_NE(r.out.find("(AAM binary)"), std::string::npos) << r.out;
+  // Asked for: --text, --binary; --eol and --precision ask for text.
+  ASSERT_EQ(run({"optimize", bin, "-o", dir / "t.aam", "--text", "-q"}, kCoreOnly).code, 0);
+  // Text from a binary input has the exporters' CR LF, as convert writes it.
+  EXPECT_EQ(first_line(dir / "t.aam"), "AAM_MESH\r\n");
+  ASSERT_EQ(run({"optimize", bin, "-o", dir / "e.aam", "--eol", "crlf", "-q"}, kCoreOnly).code, 0);
+  EXPECT_EQ(first_line(dir / "e.aam"), "AAM_MESH\r\n");
+  ASSERT_EQ(run({"optimize", bin, "-o", dir / "p.aam", "--precision", "4", "-q"}, kCoreOnly).code, 0);
+  EXPECT_EQ(first_line(dir / "p.aam"), "AAM_MESH\r\n");
+  ASSERT_EQ(run({"optimize", text_crlf, "-o", dir / "b.aam", "--binary", "-q"}, kCoreOnly).code, 0);
+  EXPECT_EQ(first_line(dir / "b.aam"), "BINARY\n");
+  r = run({"optimize", text_crlf, "-o", dir / "x.aam", "--binary", "--precision", "4"}, kCoreOnly);
+  EXPECT_EQ(r.code, 2) << describe(r);
+}
+
+TEST(CliOptimize, TheBinaryRealFilesStayBinaryAndDoNotGrow) {
+  AAM_REQUIRE_REAL_FILES();
+  TempDir dir;
+  size_t binary = 0;
+  for (const std::string& f : aam::testing::real_files()) {
+    if (read_file(f).compare(0, 6, "BINARY") != 0) continue;
+    SCOPED_TRACE(f);
+    ++binary;
+    const std::string out = dir / "o.aam";
+    Outcome r = run({"optimize", f, "-o", out, "-q"}, kCoreOnly);
+    ASSERT_EQ(r.code, 0) << describe(r);
+    EXPECT_EQ(read_file(out).compare(0, 7, "BINARY\n"), 0);
+    EXPECT_LE(fs::file_size(out), fs::file_size(f));
+  }
+  EXPECT_GT(binary, 0u) << "the corpus has binary files";
+}
+
 TEST(CliOptimize, DefaultRecipeIsCleanupWeldReorder) {
   TempDir dir;
   std::string in = dir / "quad.aam", out = dir / "o.aam", report = dir / "r.json";
@@ -1278,7 +1333,8 @@ TEST(CliOptimize, DefaultRecipeIsCleanupWeldReorder) {
   EXPECT_EQ(lines[0].rfind("cleanup: ", 0), 0u) << r.out;
   EXPECT_EQ(lines[1].rfind("weld: ", 0), 0u) << r.out;
   EXPECT_EQ(lines[2].rfind("reorder: ", 0), 0u) << r.out;
-  EXPECT_EQ(lines[3], in + " -> " + out + " (AAM text, crlf): 1 object, 4 vertices, 2 triangles") << r.out;
+  // OUT is written as IN was: kQuad is text with LF line ends.
+  EXPECT_EQ(lines[3], in + " -> " + out + " (AAM text, lf): 1 object, 4 vertices, 2 triangles") << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err; // stderr is no terminal: no progress bar
 
   json j = read_json(report);
@@ -1308,7 +1364,7 @@ TEST(CliOptimize, DefaultRecipeIsCleanupWeldReorder) {
   EXPECT_EQ(j["input"]["vertex_count"], 4);
   EXPECT_EQ(j["output"]["file"], out);
   EXPECT_EQ(j["output"]["encoding"], "text");
-  EXPECT_EQ(j["output"]["line_end"], "crlf");
+  EXPECT_EQ(j["output"]["line_end"], "lf");
   EXPECT_EQ(j["output"]["precision"], nullptr);
   EXPECT_EQ(j["output"]["bytes"], fs::file_size(out));
   EXPECT_EQ(j["output"]["triangle_count"], 2);

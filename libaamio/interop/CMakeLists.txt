@@ -9,6 +9,8 @@ add_library(aamio_interop
   src/mesh_formats.cpp
   src/mesh_files.cpp
   src/obj_writer.cpp
+  src/ply_reader.cpp
+  src/off_reader.cpp
 )
 add_library(aamio::interop ALIAS aamio_interop)
 target_include_directories(aamio_interop PUBLIC

@@ -12,6 +12,8 @@
 #include <aam/openmesh.h>
 
 #include "obj_writer.h"
+#include "off_reader.h"
+#include "ply_reader.h"
 
 #include <OpenMesh/Core/System/omstream.hh>
 
@@ -61,6 +63,13 @@ void silence_openmesh() {
 }
 
 Status read_mesh_file(const std::string& path, Format format, const std::string& object_name, Document* doc) {
+  if (format == Format::Ply || format == Format::Off) {
+    std::string why;
+    std::optional<std::string> bytes = read_bytes(path, &why);
+    if (!bytes) return Status::io(path + ": cannot read the file: " + why);
+    return format == Format::Ply ? interop::read_ply(*bytes, path, object_name, doc)
+                                 : interop::read_off(*bytes, path, object_name, doc);
+  }
   // OpenMesh says only "false": find out first whether the file is readable
   // and a regular file (non-blocking, so a FIFO does not hang the open), so
   // that a missing file is an I/O failure, not an invalid mesh, and a device
@@ -82,18 +91,13 @@ Status read_mesh_file(const std::string& path, Format format, const std::string&
                            ")");
 
   // note: readers report in `options` what the file had, except the STL
-  // reader, which leaves the request as it was: trust OBJ for corner UVs and
-  // PLY/OFF for vertex UVs only.
-  bool corner_uv = format == Format::Obj && options.face_has_texcoord();
-  bool vertex_uv = (format == Format::Ply || format == Format::Off) && options.vertex_has_texcoord();
-  if (vertex_uv)
-    for (auto h : mesh.halfedges())
-      mesh.set_texcoord2D(h, mesh.texcoord2D(mesh.to_vertex_handle(h)));
+  // reader, which leaves the request as it was: trust OBJ for corner UVs.
+  const bool corner_uv = format == Format::Obj && options.face_has_texcoord();
   mesh.release_vertex_texcoords2D();
   // The mesh type always has halfedge texcoords; without any in the file they
   // hold nothing meaningful (uninitialized, for some readers), so drop them
   // and the document gets no UV layer.
-  if (!corner_uv && !vertex_uv) mesh.release_halfedge_texcoords2D();
+  if (!corner_uv) mesh.release_halfedge_texcoords2D();
   *doc = document_from_openmesh(mesh, object_name);
   // note: OBJ, PLY, OFF and STL carry no 3ds Max smoothing groups (OpenMesh
   // ignores OBJ's `s`), so every mask is 0, which with SmGEnabled would mean

@@ -29,8 +29,8 @@ namespace aam::interop {
 ///   length.
 /// - Faces: `n i0 ... i(n-1) [color]`, triangulated as the fan (i0,i1,i2),
 ///   (i0,i2,i3), ...; the rest of the line (a color) is ignored. Faces with
-///   fewer than 3 corners are skipped and fan triangles with a repeated
-///   vertex dropped (both counted in `stats`).
+///   fewer than 3 corners are skipped (their indices still checked) and fan
+///   triangles with a repeated vertex dropped (both counted in `stats`).
 /// - Positions: every vertex in file order, used or not. UV layer 0 with
 ///   `ST`: one texture vertex per distinct UV (exact bits) in order of first
 ///   use, one TI per corner.
@@ -42,13 +42,15 @@ namespace aam::interop {
 /// index out of range naming face and corner, both counted from 0 like the
 /// file's indices, a NaN or infinite coordinate naming the vertex), or
 /// `FILE: no faces: ...`; Unsupported for binary OFF (`OFF BINARY`) and for
-/// 4OFF / nOFF (vertex dimensions other than 3). `*doc` and `*stats` are
-/// left unchanged on failure.
+/// 4OFF / nOFF (vertex dimensions other than 3). Never throws: running out
+/// of memory gives IoError. `*doc` and `*stats` are left unchanged on
+/// failure.
 ///
 /// Must: doc is not null.
 /// Can be null: stats.
-/// Cost: one pass over `bytes`; memory for the document only (no copy of
-/// the input, no per-face allocation).
+/// Cost: one pass over `bytes`; memory for the document (no copy of the
+/// input, no allocation per face), with UVs also a table per vertex and a
+/// hash map of the distinct UVs while the texture vertices are built.
 Status read_off(std::string_view bytes, const std::string& file_name, const std::string& object_name,
                 Document* doc, MeshReadStats* stats = nullptr);
 

@@ -23,9 +23,10 @@ namespace aam::interop {
 /// - Positions: every `vertex` in file order, used or not (x, y, z of any
 ///   scalar type; ASCII numbers are read directly as float).
 /// - Faces: each `face` (`vertex_indices` or `vertex_index`, a list of an
-///   integer type) as the fan (v0,v1,v2), (v0,v2,v3), ...; faces with fewer
-///   than 3 corners are skipped and fan triangles with a repeated vertex
-///   dropped (both counted in `stats`).
+///   integer type) as the fan (v0,v1,v2), (v0,v2,v3), ... (what OpenMesh's
+///   TriMesh does with a polygon); faces with fewer than 3 corners are
+///   skipped (their indices still checked) and fan triangles with a
+///   repeated vertex dropped (both counted in `stats`).
 /// - Strips: each list of a `tristrips` element (same property) holds strips
 ///   separated by -1 (or, for an unsigned entry type, its largest value);
 ///   triangle i of a strip is (s[i], s[i+1], s[i+2]), with the first two
@@ -46,12 +47,14 @@ namespace aam::interop {
 /// a truncated file, an index out of range (naming face and corner, both
 /// counted from 0 like the file's indices), a coordinate that is NaN or
 /// infinite (naming the vertex), or no faces (naming the elements found).
-/// `*doc` and `*stats` are left unchanged on failure.
+/// Never throws: running out of memory gives IoError. `*doc` and `*stats`
+/// are left unchanged on failure.
 ///
 /// Must: doc is not null.
 /// Can be null: stats.
-/// Cost: one pass over `bytes`; memory for the document only (no copy of
-/// the input, no per-face allocation).
+/// Cost: one pass over `bytes`; memory for the document (no copy of the
+/// input, no allocation per face), with UVs also a table per vertex and a
+/// hash map of the distinct UVs while the texture vertices are built.
 Status read_ply(std::string_view bytes, const std::string& file_name, const std::string& object_name,
                 Document* doc, MeshReadStats* stats = nullptr);
 
