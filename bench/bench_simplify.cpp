@@ -38,7 +38,7 @@
 
 #include <aam/aamio.h>
 #include <aam/filter.h>
-#include <aam/openmesh.h>
+#include <aam/mesh_files.h>
 
 #include "bench_timing.h"
 #include "core_filters.h"
@@ -49,7 +49,6 @@
 #include "test_paths.h"
 #include "uv_seams.h"
 
-#include <OpenMesh/Core/System/omstream.hh>
 
 #include <meshoptimizer.h>
 
@@ -171,76 +170,14 @@ bool parse_args(int argc, char** argv, Options& o) {
   std::exit(1);
 }
 
-/// A binary little-endian PLY of `float x y z` vertices and one `tristrips`
-/// element (`list int int`, strips separated by -1), as igea.ply is: OpenMesh
-/// reads no triangle strips. Decoded as MeshLab does: alternate windings,
-/// triangles with a repeated index skipped. Empty document when the file is
-/// not of that shape.
-aam::Document read_tristrip_ply(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::string line;
-  size_t vertices = 0;
-  bool strips = false, xyz_only = true;
-  int vertex_props = 0;
-  while (std::getline(f, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.rfind("element vertex ", 0) == 0)
-      vertices = std::stoul(line.substr(15));
-    else if (line.rfind("element tristrips", 0) == 0)
-      strips = true;
-    else if (line.rfind("property float ", 0) == 0 && !strips)
-      ++vertex_props;
-    else if (line.rfind("property", 0) == 0 && !strips)
-      xyz_only = false;
-    else if (line.rfind("format", 0) == 0 && line.find("binary_little_endian") == std::string::npos)
-      return {};
-    if (line == "end_header") break;
-  }
-  if (!strips || !xyz_only || vertex_props != 3 || vertices == 0) return {};
-  aam::Object o;
-  o.name = "mesh";
-  o.positions.resize(vertices);
-  if (!f.read(reinterpret_cast<char*>(o.positions.data()), std::streamsize(vertices * 12))) return {};
-  int32_t count = 0;
-  if (!f.read(reinterpret_cast<char*>(&count), 4) || count < 0) return {};
-  std::vector<int32_t> strip(static_cast<size_t>(count));
-  if (!f.read(reinterpret_cast<char*>(strip.data()), std::streamsize(strip.size() * 4))) return {};
-  aam::Group g;
-  for (size_t i = 0, start = 0; i < strip.size(); ++i) {
-    if (strip[i] < 0) {
-      start = i + 1;
-      continue;
-    }
-    if (i < start + 2) continue;
-    const int32_t a = strip[i - 2], b = strip[i - 1], c = strip[i];
-    if (a < 0 || b < 0 || a == b || b == c || a == c) continue;
-    if (size_t(a) >= vertices || size_t(b) >= vertices || size_t(c) >= vertices) return {};
-    aam::Triangle t;
-    t.v = (i - start) % 2 == 0 ? std::array<uint32_t, 3>{uint32_t(a), uint32_t(b), uint32_t(c)}
-                               : std::array<uint32_t, 3>{uint32_t(b), uint32_t(a), uint32_t(c)};
-    g.triangles.push_back(t);
-  }
-  o.groups.push_back(std::move(g));
-  aam::Document doc;
-  doc.smoothing_groups_enabled = false;
-  doc.objects.push_back(std::move(o));
-  return doc;
-}
-
 /// A PLY, OBJ or OFF file as a Document with one object, as `aamopt convert`
-/// reads it (cli/mesh_io.cpp): OpenMesh's reader into the exchange mesh,
-/// then document_from_openmesh. No UVs (the scans have none).
+/// reads it (aam::read_mesh_file: our own PLY reader decodes igea.ply's
+/// triangle strips as MeshLab does).
 aam::Document read_mesh_file(const std::string& path) {
-  aam::Mesh mesh;
-  OpenMesh::IO::Options options = OpenMesh::IO::Options::Default;
-  if (!OpenMesh::IO::read_mesh(mesh, path, options) || mesh.n_faces() == 0) {
-    aam::Document strips = read_tristrip_ply(path);
-    if (!strips.objects.empty() && strips.triangle_count() > 0) return strips;
-    die(path + ": OpenMesh could not read it (or it has no faces)");
-  }
-  mesh.release_halfedge_texcoords2D();
-  aam::Document doc = aam::document_from_openmesh(mesh, "mesh");
-  doc.smoothing_groups_enabled = false; // no smoothing groups in PLY (as aamopt convert reads it)
+  std::optional<aam::Format> format = aam::format_from_path(path);
+  if (!format || *format == aam::Format::Aam) die(path + ": expected a PLY, OBJ, OFF or STL file");
+  aam::Document doc;
+  if (aam::Status s = aam::read_mesh_file(path, *format, "mesh", &doc); !s.ok()) die(s.message);
   return doc;
 }
 
@@ -425,9 +362,7 @@ int main(int argc, char** argv) {
     opt.data = shared ? *shared + "/data/raw" : aam::testing::source_dir() + "/../shared/data/raw";
   }
   if (!opt.default_heap) aam::cli::tune_heap();
-  omlog().disable();
-  omout().disable();
-  omerr().disable();
+  aam::silence_openmesh();
   std::error_code ec;
   std::filesystem::create_directories(opt.out, ec);
   if (ec) die(opt.out + ": " + ec.message());

@@ -8,6 +8,7 @@
 # and the parameter names the commands set, nothing else (see
 # docs/architecture.md; tests/test_layers checks the includes too).
 add_library(aam_cli STATIC
+  command.cpp
   session.cpp
   progress_bar.cpp
   filter_text.cpp

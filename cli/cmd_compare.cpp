@@ -169,7 +169,7 @@ int run_compare(const CompareOptions& o) {
     j["distance"] = distance_json(d);
     j["fraction"] = fraction_json(d);
     j["uv_stretch"] = uv_stretch_json(sa, sb);
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", host::json_text(j));
     return kExitOk;
   }
   print_human(o, a, b, d, sa, sb);
@@ -191,6 +191,7 @@ Command register_compare(CLI::App& parent) {
       ->default_val(measure::kDefaultSamples);
   app->add_option("--hausdorff-error", options->hausdorff_error,
                   "Largest error of the Hausdorff distances, as a fraction of A's diagonal")
+      ->check(finite_number())
       ->check(CLI::Range(1e-9, 1.0))
       ->default_val(measure::kDefaultHausdorffError);
   app->footer("Reads A and B (the format from the extension; any other extension is read as AAM),\n"

@@ -5,6 +5,7 @@
 #include "filter_text.h"
 #include "plugins.h"
 
+#include <aam/host/json_values.h>
 #include <aam/host/filter_json.h>
 
 #include <fmt/format.h>
@@ -47,7 +48,7 @@ int run_filters(const FiltersOptions& options) {
     for (const host::LoadMessage& m : loaded.messages)
       problems.push_back({{"path", m.path}, {"message", m.message}});
     j["load_messages"] = std::move(problems);
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", host::json_text(j));
     return kExitOk;
   }
   size_t plugins = registry.plugins().size();

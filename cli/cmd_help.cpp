@@ -6,6 +6,7 @@
 #include "plugins.h"
 #include "session.h"
 
+#include <aam/host/json_values.h>
 #include <aam/host/filter_json.h>
 #include <aam/host/pipeline.h>
 
@@ -30,7 +31,7 @@ int run_help(const HelpOptions& options) {
     return usage_error("help", fmt::format("no filter '{}' (loaded: {}; searched: {})", options.filter,
                                            loaded.registry.id_list(), searched_directories(loaded)));
   if (options.json) {
-    fmt::print("{}\n", host::filter_json(*f).dump(2));
+    fmt::print("{}\n", host::json_text(host::filter_json(*f)));
     return kExitOk;
   }
   fmt::print("{}", describe_filter(*f, true));
@@ -46,7 +47,7 @@ int run_help(const HelpOptions& options) {
   fmt::print("\n  use (every parameter at its default):\n"
              "    aamopt optimize IN -o OUT --filter {}{}\n"
              "    pipeline step: {}\n",
-             info.id, assignments, step.dump());
+             info.id, assignments, host::json_text(step, -1));
   return kExitOk;
 }
 

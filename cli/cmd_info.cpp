@@ -6,6 +6,8 @@
 #include "messages.h"
 #include "text.h"
 
+#include <aam/host/json_values.h>
+
 #include <fmt/format.h>
 
 #include <memory>
@@ -57,7 +59,7 @@ public:
 private:
   void texture(const TextureSlot& slot, const char* tag, int indent) {
     if (slot.flag != Flag::Yes) return;
-    std::string file = slot.texture.file ? *slot.texture.file : "(no FN:)";
+    std::string file = slot.texture.file ? printable(*slot.texture.file) : "(no FN:)";
     std::string state;
     if (slot.texture.file && !slot.texture.file->empty() && next_ < textures_.size())
       state = textures_[next_++].exists ? "" : " (missing)";
@@ -66,8 +68,8 @@ private:
   }
 
   void material(const Material& m, const std::string& label, int indent) {
-    fmt::print("{:{}}{} \"{}\" ({})\n", "", indent, label, m.name.value_or(""),
-               m.class_name.value_or("no class"));
+    fmt::print("{:{}}{} \"{}\" ({})\n", "", indent, label, printable(m.name.value_or("")),
+               printable(m.class_name.value_or("no class")));
     texture(m.primary, "Tx:", indent + 2);
     texture(m.secondary, "TS:", indent + 2);
     if (m.sub_materials)
@@ -76,7 +78,7 @@ private:
   }
 
   void object(const Object& o) {
-    fmt::print("    Obj {} \"{}\" (parent {}, MatID {}): {}, {}, {} in {}\n", o.id, o.name, o.parent,
+    fmt::print("    Obj {} \"{}\" (parent {}, MatID {}): {}, {}, {} in {}\n", o.id, printable(o.name), o.parent,
                o.material_id, plural(o.positions.size(), "vertex", "vertices"),
                plural(o.tex_coords.size(), "texture vertex", "texture vertices"),
                plural(o.triangle_count(), "triangle", "triangles"),
@@ -111,7 +113,7 @@ int run_info(const InfoOptions& options) {
   const Document& doc = *in.document;
   const std::vector<CheckedTexture> textures = check_textures(doc, in.path);
   if (options.json) {
-    fmt::print("{}\n", info_json(doc, textures, in.diagnostics).dump(2));
+    fmt::print("{}\n", host::json_text(info_json(doc, textures, in.diagnostics)));
     return kExitOk;
   }
   HumanReport(doc, textures).print(in.path);

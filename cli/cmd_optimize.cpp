@@ -31,6 +31,9 @@ struct OptimizeOptions {
   std::string simplify;        ///< --simplify R[,R...]: "" = none
   std::string simplify_params; ///< --simplify-params key=value,...
   bool compare = false;
+  bool strict_targets = false;
+  size_t samples = measure::kQuickSamples;
+  double hausdorff_error = measure::kQuickHausdorffError;
 };
 
 /// The LOD chain of `--simplify RATIOS [--simplify-params PARAMS]`: the
@@ -122,10 +125,16 @@ int run_optimize(const OptimizeOptions& o) {
   before.insert(before.end(), std::make_move_iterator(after.begin()), std::make_move_iterator(after.end()));
 
   request.command = cmd;
+  request.strict_targets = o.strict_targets;
   request.in = o.in;
   request.flags = o.output;
   request.plan.steps = std::move(before);
-  request.compare = o.compare;
+  if (o.compare) {
+    measure::DistanceOptions distance;
+    distance.samples = o.samples;
+    distance.hausdorff_error = o.hausdorff_error;
+    request.compare = distance;
+  }
   return run_session(request);
 }
 
@@ -157,8 +166,23 @@ Command register_optimize(CLI::App& parent) {
   app->add_option("--simplify-params", options->simplify_params,
                   "Other parameters of the simplify filter (aamopt help simplify), e.g. lock_borders=true")
       ->type_name("key=value,...");
-  app->add_flag("--compare", options->compare,
-                "Measure each written file against IN (Hausdorff, mean, RMS; see aamopt compare)");
+  app->add_flag("--strict-targets", options->strict_targets,
+                "A level ending more than 10 % above its triangle target fails the run (exit 1, nothing "
+                "written) instead of a warning");
+  CLI::Option* compare =
+      app->add_flag("--compare", options->compare,
+                    "Measure each written file against IN (Hausdorff, mean, RMS; see aamopt compare)");
+  app->add_option("--samples", options->samples,
+                  "With --compare: quadrature points per surface for the mean and RMS")
+      ->check(CLI::Range(size_t(1), size_t(100000000)))
+      ->default_val(measure::kQuickSamples)
+      ->needs(compare);
+  app->add_option("--hausdorff-error", options->hausdorff_error,
+                  "With --compare: largest error of the Hausdorff distances, as a fraction of IN's diagonal")
+      ->check(finite_number())
+      ->check(CLI::Range(1e-9, 1.0))
+      ->default_val(measure::kQuickHausdorffError)
+      ->needs(compare);
   app->add_option("--filter", options->filters,
                   "Run filter ID (any loaded filter: aamopt filters) with parameters key=value, after the "
                   "steps above; repeatable, run in command-line order")
@@ -178,7 +202,9 @@ Command register_optimize(CLI::App& parent) {
                   "ratio of the triangles entering the chain, then gets the later steps (normals,\n"
                   "split, reorder, --filter) on its own copy. Nothing is written unless every level\n"
                   "succeeds. One ratio writes OUT itself. A line per level gives its triangles and\n"
-                  "simplify's error; --compare adds the distances to IN.\n\n") +
+                  "simplify's error; --compare adds the distances to IN, measured as aamopt compare\n"
+                  "does but bounded for speed (--hausdorff-error 0.001 of IN's diagonal and --samples\n"
+                  "20000 by default; a progress line shows which level is measured).\n\n") +
       session_help() +
       "\nExamples:\n"
       "  aamopt optimize scene.aam -o scene-opt.aam\n"

@@ -23,6 +23,7 @@ struct RunOptions {
   std::string pipeline;
   std::string in;
   OutputFlags output;
+  bool strict_targets = false;
 };
 
 int run_run(const RunOptions& o) {
@@ -51,6 +52,7 @@ int run_run(const RunOptions& o) {
   }
   SessionRequest request;
   request.command = "run";
+  request.strict_targets = o.strict_targets;
   request.in = o.in;
   request.flags = o.output;
   request.output = pipeline->output;
@@ -68,6 +70,9 @@ Command register_run(CLI::App& parent) {
       ->required();
   app->add_option("IN", options->in, "Input AAM file (text or binary, any extension)")->required();
   OutputOptions out = add_output_options(app, options->output);
+  app->add_flag("--strict-targets", options->strict_targets,
+                "A level of the pipeline's LOD chain ending more than 10 % above its triangle target fails "
+                "the run (exit 1, nothing written) instead of a warning");
   app->footer(
       std::string(
           "A pipeline lists filters and their parameters in order, and may say how to write\n"

@@ -17,6 +17,10 @@ struct Command {
   std::function<int()> run;
 };
 
+/// A CLI11 check that a number is finite (CLI::Range lets NaN through:
+/// every comparison with NaN is false).
+CLI::Validator finite_number();
+
 /// Signature of every register function: adds the subcommand to `parent`.
 using RegisterCommand = Command (*)(CLI::App& parent);
 

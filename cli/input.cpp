@@ -2,6 +2,7 @@
 #include "input.h"
 
 #include "exit_codes.h"
+#include "text.h"
 
 #include <fmt/format.h>
 
@@ -58,7 +59,7 @@ Diagnostic missing_texture_note(const std::string& path, const CheckedTexture& t
   d.line = ref.position.line;
   d.column = ref.position.column;
   d.offset = ref.position.offset;
-  d.found = fmt::format("texture file '{}' ({} {}) not found next to the file", ref.file, ref.material,
+  d.found = fmt::format("texture file '{}' ({} {}) not found next to the file", printable(ref.file), ref.material,
                         ref.layer == 0 ? "Tx" : "TS");
   return d;
 }

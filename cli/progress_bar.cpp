@@ -32,6 +32,13 @@ void ProgressBar::step_finished(size_t, size_t, const host::Step&, const FilterR
   clear();
 }
 
+void ProgressBar::show(const std::string& label) {
+  if (!enabled_) return;
+  std::fprintf(out_, "\r\033[K%s ...", label.c_str());
+  std::fflush(out_);
+  drawn_ = true;
+}
+
 void ProgressBar::clear() {
   if (!enabled_ || !drawn_) return;
   // CR, then "erase to end of line" (ANSI EL): the line is empty again.

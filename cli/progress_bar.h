@@ -29,6 +29,10 @@ public:
   bool step_progress(double fraction) override;
   void step_finished(size_t index, size_t count, const host::Step& step, const FilterResult& result) override;
 
+  /// Shows `label` alone on the bar's line, for work that reports no
+  /// fraction (measuring a level); stays until clear() or the next step.
+  void show(const std::string& label);
+
   /// Erases the bar's line (before printing something else on the terminal).
   void clear();
 

@@ -215,21 +215,46 @@ private:
   std::string prefix_;
 };
 
+/// A level that ended more than 10 % above its target is a warning on
+/// stderr with what held it (an error with --strict-targets). Returns an
+/// ExitCode.
+int report_missed_targets(const SessionRequest& request, const host::PlanResult& result,
+                          const std::string& not_written) {
+  bool missed = false;
+  for (const host::PlanOutput& out : result.outputs) {
+    if (!out.missed) continue;
+    missed = true;
+    const size_t n = out.doc.triangle_count();
+    const std::string message =
+        fmt::format("lod{}: {} triangles, {:.0f} % above its target of {}{}{}", out.level, n,
+                    100.0 * (double(n) - double(out.target)) / double(out.target), out.target,
+                    out.limit.empty() ? "" : ": ", out.limit);
+    if (request.strict_targets)
+      print_error(request.in, message + " (--strict-targets); " + not_written);
+    else
+      fmt::print(stderr, "{}: warning: {}\n", request.in, message);
+  }
+  return missed && request.strict_targets ? kExitInvalidInput : kExitOk;
+}
+
 /// `--compare`: each output measured against IN, before anything is
 /// written (a failure writes nothing). Returns an ExitCode.
 int measure_outputs(const Document& original, const host::PlanResult& result, const Targets& targets,
-                    const std::string& in, const std::string& not_written,
-                    std::vector<std::optional<measure::SurfaceDistance>>* measured) {
+                    measure::DistanceOptions options, const std::string& in, const std::string& not_written,
+                    SessionObserver& observer, std::vector<std::optional<measure::SurfaceDistance>>* measured) {
   const measure::TriangleSoup from = measure::soup_from_document(original);
-  measure::DistanceOptions options;
   options.diagonal = document_diagonal(original);
   for (size_t i = 0; i < result.outputs.size(); ++i) {
+    observer.show("[compare " + std::to_string(i + 1) + "/" + std::to_string(result.outputs.size()) + "] " +
+                  targets.files[i]);
     measure::DistanceResult m =
         measure::surface_distance(from, measure::soup_from_document(result.outputs[i].doc), options);
     if (!m.status.ok()) {
+      observer.clear();
       print_error(targets.files[i], fmt::format("--compare: {}; {}", m.status.message, not_written));
       return kExitInvalidInput;
     }
+    observer.clear();
     measured->push_back(m.distance);
     // note: measuring takes seconds per level; Ctrl-C must still win.
     if (host::interrupt_requested()) {
@@ -314,18 +339,32 @@ int run_session(const SessionRequest& request) {
     print_error(in, "cancelled; " + not_written);
     return kExitCancelled;
   }
+  if (int code = report_missed_targets(request, result, not_written); code != kExitOk) return code;
 
   // run_steps checked every document after every step; measure, then write.
   std::vector<std::optional<measure::SurfaceDistance>> measured;
   if (original)
-    if (int code = measure_outputs(*original, result, targets, in, not_written, &measured); code != kExitOk)
+    if (int code = measure_outputs(*original, result, targets, *request.compare, in, not_written, observer, &measured);
+        code != kExitOk)
       return code;
   std::vector<std::string> bytes;
-  std::vector<FileToWrite> files;
   for (const host::PlanOutput& out : result.outputs)
     bytes.push_back(write_string(out.doc, targets.write));
+  // The report is made before anything is written and a report file goes
+  // with the outputs, all or none: an exit code never says failure for a
+  // run whose OUT was replaced.
+  std::string report;
+  if (!targets.report.empty()) {
+    std::vector<host::WrittenFile> written;
+    for (size_t i = 0; i < bytes.size(); ++i)
+      written.push_back({targets.files[i], bytes[i].size(),
+                         i < measured.size() && measured[i] ? compare_json(*measured[i]) : Json(nullptr)});
+    report = host::json_text(host::report_json(report_of, request.plan, result, written)) + "\n";
+  }
+  std::vector<FileToWrite> files;
   for (size_t i = 0; i < bytes.size(); ++i)
     files.push_back({targets.files[i], bytes[i]});
+  if (!targets.report.empty() && !report_to_stdout) files.push_back({targets.report, report});
   size_t failed = 0;
   if (Status s = write_files_atomic(
           files, [] { return !host::interrupt_requested(); }, &failed);
@@ -338,19 +377,7 @@ int run_session(const SessionRequest& request) {
     return kExitIoError;
   }
   if (summaries) print_outputs(request, targets, result, measured);
-
-  if (targets.report.empty()) return kExitOk;
-  std::vector<host::WrittenFile> written;
-  for (size_t i = 0; i < files.size(); ++i)
-    written.push_back({targets.files[i], bytes[i].size(),
-                       i < measured.size() && measured[i] ? compare_json(*measured[i]) : Json(nullptr)});
-  const std::string text = host::report_json(report_of, request.plan, result, written).dump(2) + "\n";
-  if (report_to_stdout) {
-    fmt::print("{}", text);
-  } else if (Status s = write_bytes_atomic(targets.report, text); !s.ok()) {
-    print_status_error(targets.report, s);
-    return kExitIoError;
-  }
+  if (report_to_stdout) fmt::print("{}", report);
   return kExitOk;
 }
 

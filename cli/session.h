@@ -7,8 +7,11 @@
 
 #include <aam/host/pipeline.h>
 
+#include "surface_distance.h"
+
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 
 namespace aam::cli {
@@ -51,9 +54,12 @@ struct SessionRequest {
   host::Plan plan;
   host::OutputSettings output; ///< a pipeline's "output" (command-line flags win)
   std::string pipeline;        ///< the pipeline file, "" for optimize
-  /// `--compare`: measure each written file against IN (aam_measure) and
-  /// report the distances.
-  bool compare = false;
+  /// `--compare`: measure each written file against IN (aam_measure) with
+  /// these options and report the distances; nothing: no measuring.
+  std::optional<measure::DistanceOptions> compare;
+  /// `--strict-targets`: a level of the chain more than 10 % above its
+  /// target fails the run (exit 1, nothing written) instead of a warning.
+  bool strict_targets = false;
 };
 
 /// Runs the session; returns an ExitCode (exit_codes.h).

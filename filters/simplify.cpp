@@ -355,6 +355,28 @@ std::string number(double v) {
 
 namespace {
 
+/// Why the objects simplified stopped more than 10 % above their target
+/// (SimplifyReport::limit), or "".
+std::string limit_text(const SimplifyReport& r, size_t after, bool error_limited, const SimplifyOptions& options) {
+  if (r.target == 0 || double(after) <= 1.1 * double(r.target)) return {};
+  if (error_limited)
+    return "max_error " + number(options.max_error) + " refused the collapses that were left (raise max_error)";
+  std::vector<std::string> causes;
+  auto add = [&](size_t n, const std::string& what) {
+    if (n > 0) causes.push_back(std::to_string(n) + " " + what);
+  };
+  add(r.smoothing_edges, "smoothing-border edges (keep_smoothing=false releases them)");
+  add(r.seam_edges, "UV-seam edges (always kept)");
+  add(r.region_edges, "group-border edges (sub-materials; always kept)");
+  add(r.border_edges, std::string("open-border edges") + (options.lock_borders ? " (lock_borders=false lets them move along)" : ""));
+  add(r.non_manifold_edges, "non-manifold edge sides (their ends never move)");
+  std::string s = "no valid collapse was left: " + std::to_string(r.feature_vertices) + " vertices on feature lines and " +
+                  std::to_string(r.locked_vertices) + " locked";
+  for (size_t i = 0; i < causes.size(); ++i)
+    s += (i == 0 ? "; feature lines: " : ", ") + causes[i];
+  return s;
+}
+
 /// The rule across the targets, shared by simplify() and the filter's
 /// parameter check (so `simplify:ratio=0` alone is a usage error).
 std::string stop_rule(const SimplifyOptions& options) {
@@ -414,6 +436,7 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
   // cancelled run leaves the document as it was.
   std::vector<std::pair<Batch, core::CoreResult>> runs;
   size_t done = 0;
+  bool error_limited = false;
   for (const std::vector<uint32_t>& objects : batches) {
     Batch b = make_batch(doc, objects, options);
     core::CoreMesh mesh;
@@ -448,6 +471,12 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
     r.locked_vertices += result.stats.locked_vertices;
     r.collapses += result.stats.collapses;
     r.degenerate_triangles += result.stats.degenerate_triangles;
+    r.smoothing_edges += result.stats.smoothing_edges;
+    r.region_edges += result.stats.region_edges;
+    r.seam_edges += result.stats.seam_edges;
+    r.border_edges += result.stats.border_edges;
+    r.non_manifold_edges += result.stats.non_manifold_edges;
+    error_limited = error_limited || result.stats.error_limited;
     // The core copied what it needs: the input arrays can go now.
     b.positions = {};
     b.attribute_values = {};
@@ -470,6 +499,10 @@ Status simplify(Document& doc, const SimplifyOptions& options, SimplifyReport* r
       r.tex_coords_after += doc.objects[i].tex_coords.size();
     }
   r.triangles_after = doc.triangle_count();
+  size_t simplified_after = 0;
+  for (uint32_t i : candidates)
+    simplified_after += doc.objects[i].triangle_count();
+  r.limit = limit_text(r, simplified_after, error_limited, options);
   if (progress) progress->update(1.0);
   if (report) *report = r;
   return Status::success();
@@ -487,6 +520,7 @@ std::string summary(const SimplifyOptions&, const SimplifyReport& r) {
   if (r.degenerate_triangles > 0)
     s += "; " + std::to_string(r.degenerate_triangles) + " degenerate triangles dropped";
   if (r.normals_dropped > 0) s += "; normals cleared (run normals after)";
+  if (!r.limit.empty()) s += "; above the target: " + r.limit;
   return s;
 }
 
@@ -562,7 +596,17 @@ const Filter& simplify_filter() {
           .count("normals_dropped", &SimplifyReport::normals_dropped,
                  "Objects whose normals were cleared (run normals after).")
           .count("degenerate_triangles", &SimplifyReport::degenerate_triangles,
-                 "Dropped: two corners at one position in every frame."),
+                 "Dropped: two corners at one position in every frame.")
+          .count("smoothing_edges", &SimplifyReport::smoothing_edges,
+                 "Feature edges between faces whose smoothing masks share no bit (not two flat faces).")
+          .count("seam_edges", &SimplifyReport::seam_edges, "Feature edges on UV seams of either layer.")
+          .count("region_edges", &SimplifyReport::region_edges, "Feature edges between groups or objects.")
+          .count("border_edges", &SimplifyReport::border_edges, "Open-border edges.")
+          .count("non_manifold_edges", &SimplifyReport::non_manifold_edges,
+                 "Face sides on edges shared by three or more faces.")
+          .text(kLimitOutput, &SimplifyReport::limit,
+                "When the result is more than 10 % above its target: what stopped it and what would release "
+                "it; empty otherwise."),
       simplify,
       summary};
   return filter;

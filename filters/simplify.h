@@ -5,6 +5,7 @@
 #include <aam/filter.h>
 
 #include <cstddef>
+#include <string>
 
 namespace aam::filters {
 
@@ -67,6 +68,13 @@ struct SimplifyReport {
   size_t collapses = 0;
   size_t normals_dropped = 0;      ///< objects whose normals were cleared (run normals after)
   size_t degenerate_triangles = 0; ///< dropped: two corners at one position (in every frame)
+  /// Feature edges by cause (see simplify_core's CoreStats): what holds the
+  /// mesh when it stops above its target.
+  size_t smoothing_edges = 0, region_edges = 0, seam_edges = 0, border_edges = 0, non_manifold_edges = 0;
+  /// When the objects simplified end more than 10 % above their target: one
+  /// sentence saying what stopped them (max_error, or the feature lines by
+  /// cause, with the parameter that releases them where one does); else "".
+  std::string limit;
 };
 
 /// Simplifies every object in place; fills `report` if given.

@@ -42,6 +42,13 @@ inline constexpr size_t kDefaultSamples = 200000;
 /// Default of DistanceOptions::hausdorff_error.
 inline constexpr double kDefaultHausdorffError = 1e-5;
 
+/// The defaults of a measure made beside other work (`optimize --compare`,
+/// one per LOD level): CGAL's bounded Hausdorff search costs far more with a
+/// tight bound on meshes of a few hundred thousand triangles, so these bound
+/// the cost, within 0.1 % of the diagonal and 20,000 quadrature points.
+inline constexpr size_t kQuickSamples = 20000;
+inline constexpr double kQuickHausdorffError = 1e-3;
+
 struct DistanceOptions {
   /// About how many quadrature points each surface gets for the mean and
   /// RMS (see surface_distance); every triangle gets at least one, so a

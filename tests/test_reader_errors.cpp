@@ -1095,5 +1095,40 @@ TEST(Structure, MissingMatIdIsAWarning) {
   EXPECT_FALSE(s.ok());
 }
 
+
+TEST(Warnings, EachKindIsStoredAHundredTimesThenCounted) {
+  // 1000 stray braces after ENDMATERIALS: 100 are listed with their lines,
+  // then one warning at the 101st counts the other 900. Memory and output
+  // stay bounded whatever the file holds.
+  std::string braces;
+  for (int i = 0; i < 1000; ++i)
+    braces += "}\n";
+  const std::string text = edit(kBox, "ENDMATERIALS\n", "ENDMATERIALS\n" + braces);
+  ReadResult r = read_memory(text);
+  ASSERT_TRUE(r.ok()) << all_diagnostics(r);
+  ASSERT_EQ(r.diagnostics.size(), 101u);
+  const uint32_t first = r.diagnostics[0].line; // the line after ENDMATERIALS
+  for (size_t i = 0; i < 100; ++i)
+    EXPECT_EQ(r.diagnostics[i].line, first + i);
+  const Diagnostic& more = r.diagnostics[100];
+  EXPECT_EQ(more.severity, Severity::Warning);
+  EXPECT_EQ(more.line, first + 100) << "at the first one not listed";
+  EXPECT_EQ(more.found, "900 more like the 100 above, from here on");
+}
+
+TEST(Warnings, QuotedTokensAreShortAndEscaped) {
+  // An unknown tag of 10,000 bytes with a terminal escape sequence: the
+  // warning quotes at most 40 bytes, every control byte as \xNN.
+  const std::string token = "\x1b[31mRED" + std::string(10000, 'x') + ":";
+  ReadResult r = read_memory(edit(kBox, "ENDMATERIALS\n", "ENDMATERIALS\n" + token + " 1\n"));
+  ASSERT_TRUE(r.ok()) << all_diagnostics(r);
+  ASSERT_EQ(r.diagnostics.size(), 1u);
+  const std::string line = r.diagnostics[0].format();
+  EXPECT_LT(line.size(), 200u) << line;
+  EXPECT_EQ(line.find('\x1b'), std::string::npos) << line;
+  EXPECT_NE(line.find("'\\x1b[31mREDxxxx"), std::string::npos) << line;
+  EXPECT_NE(line.find("...'"), std::string::npos) << line;
+}
+
 } // namespace
 } // namespace aam

@@ -148,7 +148,6 @@ private:
   void build_faces();
   void build_adjacency();
   void classify();
-  bool coplanar(uint32_t f, uint32_t g) const;
   void build_quadrics();
   // ---- passes ----
   bool pass(size_t target);
@@ -221,6 +220,7 @@ private:
   std::vector<uint32_t> order_, sort_tmp_;
   size_t removed_in_pass_ = 0;
   double result_error_ = 0;    ///< squared: the largest Collapse::limit done
+  size_t over_limit_ = 0;      ///< candidates of the last pass skipped for max_error
   double rank_max_ = 0;        ///< the largest Collapse::error done
   double geometric_error_ = 0; ///< squared, the plane quadrics' part of result_error_
   double geometric_error(const Collapse& c, const double* p) const;
@@ -375,29 +375,6 @@ void Engine::build_adjacency() {
   }
 }
 
-/// Whether faces f and g (live face indices) lie in one plane in every
-/// frame: their normals within about 0.1 degree (cos >= 1 - 1.5e-6).
-bool Engine::coplanar(uint32_t f, uint32_t g) const {
-  for (size_t fr = 0; fr < frames_; ++fr) {
-    double n[2][3];
-    for (int k = 0; k < 2; ++k) {
-      const uint32_t* v = &fv_[3 * size_t(k == 0 ? f : g)];
-      const P3 &a = pos(fr, v[0]), &b = pos(fr, v[1]), &c = pos(fr, v[2]);
-      const double e1[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
-      const double e2[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
-      n[k][0] = e1[1] * e2[2] - e1[2] * e2[1];
-      n[k][1] = e1[2] * e2[0] - e1[0] * e2[2];
-      n[k][2] = e1[0] * e2[1] - e1[1] * e2[0];
-    }
-    const double d = n[0][0] * n[1][0] + n[0][1] * n[1][1] + n[0][2] * n[1][2];
-    const double l0 = n[0][0] * n[0][0] + n[0][1] * n[0][1] + n[0][2] * n[0][2];
-    const double l1 = n[1][0] * n[1][0] + n[1][1] * n[1][1] + n[1][2] * n[1][2];
-    constexpr double kCos = 1.0 - 1.5e-6;
-    if (!(d > 0 && d * d >= kCos * kCos * l0 * l1)) return false;
-  }
-  return true;
-}
-
 void Engine::classify() {
   const size_t nc = live_ * 3;
   opposite_.assign(nc, kBorderEdge);
@@ -445,32 +422,43 @@ void Engine::classify() {
       if (n_same == 1 && n_opp == 1) {
         opposite_[c] = opp;
         const uint32_t f = c / 3, g = opp / 3;
-        bool feat = false;
+        bool smooth = false;
         if (in_.face_smoothing) {
           const uint32_t mf = in_.face_smoothing[fsrc_[f]], mg = in_.face_smoothing[fsrc_[g]];
-          feat = (mf & mg) == 0;
-          // note: two flat (mask 0) faces in one plane render with the same
-          // normal, so the edge between them shows nothing: 3ds Max exports
-          // with smoothing off (every mask 0) would otherwise lock every
-          // vertex, even on a subdivided plane.
-          if (feat && mf == 0 && mg == 0 && coplanar(f, g)) feat = false;
+          // note: an edge between two flat (mask 0) faces is geometry, not a
+          // shading border: a flat face's normal follows its plane, and the
+          // faces a collapse leaves are flat-shaded too, so what the edge
+          // shows is its dihedral angle, which the plane quadrics already
+          // weigh. Only a border between faces that smooth apart (masks
+          // sharing no bit, at least one of them smooth) keeps its shading
+          // only if it stays where it is. Without this, a faceted asset
+          // (every mask 0) would have every vertex locked.
+          smooth = (mf & mg) == 0 && (mf != 0 || mg != 0);
         }
-        if (in_.face_region && in_.face_region[fsrc_[f]] != in_.face_region[fsrc_[g]]) feat = true;
+        const bool region = in_.face_region && in_.face_region[fsrc_[f]] != in_.face_region[fsrc_[g]];
         // note: wedges compare by index; the caller gives one index per
         // distinct attribute set at a position (the filter does), or else a
         // split without a value change is kept as a seam, which is safe.
-        if (fw_[c] != fw_[next_corner(opp)] || fw_[next_corner(c)] != fw_[opp]) feat = true;
+        const bool seam = fw_[c] != fw_[next_corner(opp)] || fw_[next_corner(c)] != fw_[opp];
+        const bool feat = smooth || region || seam;
+        if (c < opp) {
+          stats_.smoothing_edges += smooth;
+          stats_.region_edges += region;
+          stats_.seam_edges += seam;
+        }
         feature[c] = feat;
         if (feat) add_feature(a, b, false);
       } else if (n_same == 1 && n_opp == 0) {
         opposite_[c] = kBorderEdge;
         feature[c] = 1;
+        ++stats_.border_edges;
         add_feature(a, b, true);
         add_feature(b, a, true);
         has_border[a] = has_border[b] = 1;
       } else {
         opposite_[c] = kNonManifold;
         locked[a] = locked[b] = 1;
+        ++stats_.non_manifold_edges;
       }
     }
   }
@@ -1042,6 +1030,7 @@ bool Engine::pass(size_t target) {
   size_t edge_goal = goal / 2;
   const double limit = opt_.max_error >= 1.0 ? 1e300 : opt_.max_error * opt_.max_error;
   removed_in_pass_ = 0;
+  over_limit_ = 0;
   const size_t nc = collapse_count_;
   std::vector<double> pbuf(3 * frames_);
   SidePairs sides;
@@ -1072,7 +1061,10 @@ bool Engine::pass(size_t target) {
     const Collapse& c = collapses_[order_[i]];
     // note: candidates come in rank order, not in `limit` order, so one
     // over the limit does not end the pass.
-    if (c.limit > limit) continue;
+    if (c.limit > limit) {
+      ++over_limit_;
+      continue;
+    }
     if (removed_in_pass_ >= goal) break;
     // note: the error of the collapse at the goal's rank, with a margin, as
     // meshoptimizer does: many collapses are skipped because a neighbour
@@ -1235,6 +1227,9 @@ CoreResult Engine::run() {
     if (!pass(target)) break;
   }
   make_result(r);
+  // note: the last pass found nothing to do, or stopped short, while
+  // candidates waited beyond max_error: the limit, not the locks, decided.
+  stats_.error_limited = live_ > target && over_limit_ > 0;
   r.error = std::sqrt(result_error_);
   r.geometric_error = std::sqrt(geometric_error_);
   r.diagonal = diagonal_;

@@ -78,6 +78,16 @@ struct CoreStats {
   size_t degenerate_triangles = 0; ///< dropped at the start: two corners at one position
   size_t collapses = 0;
   size_t passes = 0;
+  /// Feature edges by what makes them one (an edge can count under several):
+  /// what keeps the mesh from its target when it stops early.
+  size_t smoothing_edges = 0;    ///< between faces whose masks share no bit (not two flat faces)
+  size_t region_edges = 0;       ///< between groups (sub-materials) or objects
+  size_t seam_edges = 0;         ///< UV seams: the corners' attributes differ across the edge
+  size_t border_edges = 0;       ///< open borders
+  size_t non_manifold_edges = 0; ///< face sides on edges of three or more faces (their ends never move)
+  /// The target was not reached and collapses were left that max_error
+  /// refused: the error limit stopped it, not the feature lines.
+  bool error_limited = false;
 };
 
 struct CoreResult {

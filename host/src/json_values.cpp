@@ -21,4 +21,8 @@ nlohmann::ordered_json json_float(float value) {
   return std::strtod(buf, nullptr);
 }
 
+std::string json_text(const nlohmann::ordered_json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 } // namespace aam::host

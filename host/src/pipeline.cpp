@@ -337,6 +337,17 @@ std::optional<Pipeline> parse_pipeline(std::string_view json_text, const FilterR
     position_of(json_text, e.byte > 0 ? e.byte - 1 : 0, &error->line, &error->column);
     error->message = syntax_message(e);
     return std::nullopt;
+  } catch (const json::exception& e) {
+    // note: a number too large for a double (1e999) is an out_of_range
+    // error without a position; the library quotes the literal, so find it.
+    std::string what = e.what();
+    const size_t open = what.find('\''), close = what.rfind('\'');
+    const std::string literal = open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : "";
+    const size_t at = literal.empty() ? std::string_view::npos : json_text.find(literal);
+    if (at != std::string_view::npos) position_of(json_text, at, &error->line, &error->column);
+    else error->line = error->column = 0;
+    error->message = literal.empty() ? "not valid JSON" : "the number " + literal + " is out of range (beyond a double)";
+    return std::nullopt;
   }
   auto fail = [&](std::string message) {
     error->line = error->column = 0;

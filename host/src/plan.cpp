@@ -55,6 +55,11 @@ PlanResult run_plan(Document doc, const Plan& plan, RunObserver* observer) {
       result.outputs.push_back(std::move(out));
       return result;
     }
+    out.missed = missed_target(doc.triangle_count(), out.target);
+    if (out.missed && !out.steps.empty())
+      for (const FilterOutput& o : out.steps.back().result.outputs)
+        if (o.name == kLimitOutput)
+          if (const std::string* text = std::get_if<std::string>(&o.value)) out.limit = *text;
     out.doc = doc;
     RunResult finished = run_steps(out.doc, chain.finish, observer);
     append(out.steps, std::move(finished.steps));
@@ -65,6 +70,10 @@ PlanResult run_plan(Document doc, const Plan& plan, RunObserver* observer) {
     }
   }
   return result;
+}
+
+bool missed_target(size_t triangles, size_t target) {
+  return static_cast<double>(triangles) > 1.1 * static_cast<double>(target);
 }
 
 std::optional<double> reported_error(const std::vector<StepRun>& steps, std::string_view reducer) {

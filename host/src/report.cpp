@@ -61,6 +61,8 @@ Json report_json(const RunReport& run, const Plan& plan, const PlanResult& resul
       level["triangle_count"] = out.doc.triangle_count();
       const std::optional<double> error = reported_error(out.steps, reducer);
       level["error"] = error ? json_number(*error) : Json(nullptr);
+      level["missed_target"] = out.missed;
+      level["limit"] = out.missed && !out.limit.empty() ? Json(out.limit) : Json(nullptr);
       level["steps"] = steps_json(out.steps);
       level["output"] = file_json(run.write, out.doc, files[i]);
       levels.push_back(std::move(level));

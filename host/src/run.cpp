@@ -10,8 +10,18 @@ namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
 
-extern "C" void on_sigint(int) {
-  g_interrupted = 1;
+/// The first SIGINT asks the running step to stop (nothing is written);
+/// a second one, or SIGTERM or SIGHUP, ends the process at once, as the
+/// default action would, after removing the temporary files of writes in
+/// progress.
+extern "C" void on_signal(int sig) {
+  if (sig == SIGINT && !g_interrupted) {
+    g_interrupted = 1;
+    return;
+  }
+  remove_live_temporaries();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
 }
 
 /// The Progress a filter sees: forwards to the observer and turns a
@@ -85,10 +95,10 @@ RunResult run_steps(Document& doc, const std::vector<Step>& steps, RunObserver* 
 
 void install_interrupt_handler() {
   struct sigaction action {};
-  action.sa_handler = on_sigint;
+  action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &action, nullptr);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP})
+    sigaction(sig, &action, nullptr);
 }
 
 bool interrupt_requested() {

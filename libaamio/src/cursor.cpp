@@ -30,25 +30,32 @@ Location Locator::at(size_t offset) {
   return loc;
 }
 
-std::string describe_at(const char* p, const char* end) {
-  if (p >= end) return "end of file";
-  if (*p == '\n' || *p == '\r') return "end of line";
-  std::string out;
-  const char* q = p;
-  while (q < end && !is_space(*q) && q - p < 40) {
-    unsigned char c = static_cast<unsigned char>(*q);
+std::string quote_text(std::string_view text, size_t max_bytes) {
+  std::string out = "'";
+  static const char kHex[] = "0123456789abcdef";
+  const size_t n = std::min(text.size(), max_bytes);
+  for (size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c >= 0x20 && c < 0x7f) {
       out += static_cast<char>(c);
     } else {
-      static const char kHex[] = "0123456789abcdef";
       out += "\\x";
       out += kHex[c >> 4];
       out += kHex[c & 15];
     }
-    ++q;
   }
-  if (q < end && !is_space(*q)) out += "...";
-  return "'" + out + "'";
+  if (text.size() > n) out += "...";
+  return out + "'";
+}
+
+std::string describe_at(const char* p, const char* end) {
+  if (p >= end) return "end of file";
+  if (*p == '\n' || *p == '\r') return "end of line";
+  const char* q = p;
+  // note: one byte past the 40 shown, so quote_text knows to add "...".
+  while (q < end && !is_space(*q) && q - p <= 40)
+    ++q;
+  return quote_text(std::string_view(p, static_cast<size_t>(q - p)), 40);
 }
 
 } // namespace aam::detail

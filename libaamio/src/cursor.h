@@ -134,4 +134,9 @@ private:
 /// bytes, non-printable bytes as \xNN), or "end of line" / "end of file".
 std::string describe_at(const char* p, const char* end);
 
+/// `text` in single quotes for a message: at most `max_bytes` bytes (then
+/// "..."), every byte outside printable ASCII as \xNN, so a message is one
+/// short line and never carries a terminal escape sequence.
+std::string quote_text(std::string_view text, size_t max_bytes = 40);
+
 } // namespace aam::detail

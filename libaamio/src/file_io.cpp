@@ -6,6 +6,7 @@
 // process rewrites the file.
 #include <aam/aamio.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -42,7 +43,42 @@ const char* kind_of(mode_t mode) {
   return "not a regular file";
 }
 
+/// The temporaries write_temporary made that are neither renamed nor
+/// removed yet, for remove_live_temporaries in a signal handler: fixed
+/// slots (no allocation, no lock). A slot is claimed (kWriting) before its
+/// path is copied and published (kLive) after, so the handler only ever
+/// reads complete paths.
+constexpr size_t kLiveSlots = 256;
+constexpr size_t kLivePathMax = 4096;
+enum : int { kFree = 0, kWriting = 1, kLive = 2 };
+char g_live_paths[kLiveSlots][kLivePathMax];
+std::atomic<int> g_live_state[kLiveSlots];
+
+void register_live(const std::string& path) {
+  if (path.size() >= kLivePathMax) return; // best effort: too long to keep
+  for (size_t i = 0; i < kLiveSlots; ++i) {
+    int expected = kFree;
+    if (!g_live_state[i].compare_exchange_strong(expected, kWriting, std::memory_order_acquire)) continue;
+    std::memcpy(g_live_paths[i], path.c_str(), path.size() + 1);
+    g_live_state[i].store(kLive, std::memory_order_release);
+    return;
+  }
+}
+
+void unregister_live(const std::string& path) {
+  for (size_t i = 0; i < kLiveSlots; ++i)
+    if (g_live_state[i].load(std::memory_order_acquire) == kLive && path == g_live_paths[i]) {
+      g_live_state[i].store(kFree, std::memory_order_release);
+      return;
+    }
+}
+
 } // namespace
+
+void remove_live_temporaries() noexcept {
+  for (size_t i = 0; i < kLiveSlots; ++i)
+    if (g_live_state[i].load(std::memory_order_acquire) == kLive) ::unlink(g_live_paths[i]);
+}
 
 Status resolve_output(const std::string& path, std::string* target) {
   // note: links are followed one at a time (lstat + readlink) rather than
@@ -135,6 +171,11 @@ Status write_temporary(const std::string& path, std::string_view bytes, std::str
   std::string tmp = target + ".tmp-XXXXXX";
   int fd = ::mkstemp(tmp.data());
   if (fd < 0) return Status::io(path + ": cannot create a temporary file: " + std::strerror(errno));
+  register_live(tmp);
+  auto discard = [&] {
+    ::unlink(tmp.c_str());
+    unregister_live(tmp);
+  };
   size_t done = 0;
   while (done < bytes.size()) {
     ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -142,7 +183,7 @@ Status write_temporary(const std::string& path, std::string_view bytes, std::str
     if (n < 0) {
       std::string why = std::strerror(errno);
       ::close(fd);
-      ::unlink(tmp.c_str());
+      discard();
       return Status::io(path + ": write failed: " + why);
     }
     done += static_cast<size_t>(n);
@@ -153,7 +194,7 @@ Status write_temporary(const std::string& path, std::string_view bytes, std::str
   ::fchmod(fd, ::stat(target.c_str(), &old) == 0 ? (old.st_mode & 07777) : 0644);
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
+    discard();
     return Status::io(path + ": write failed: " + why);
   }
   *temporary = std::move(tmp);
@@ -162,16 +203,12 @@ Status write_temporary(const std::string& path, std::string_view bytes, std::str
 
 Status rename_temporary(const std::string& temporary, const std::string& path) {
   std::string target;
-  if (Status s = resolve_output(path, &target); !s.ok()) {
-    ::unlink(temporary.c_str());
-    return s;
-  }
-  if (::rename(temporary.c_str(), target.c_str()) != 0) {
-    std::string why = std::strerror(errno);
-    ::unlink(temporary.c_str());
-    return Status::io(path + ": cannot replace the file: " + why);
-  }
-  return Status::success();
+  Status status = resolve_output(path, &target);
+  if (status.ok() && ::rename(temporary.c_str(), target.c_str()) != 0)
+    status = Status::io(path + ": cannot replace the file: " + std::strerror(errno));
+  if (!status.ok()) ::unlink(temporary.c_str());
+  unregister_live(temporary);
+  return status;
 }
 
 Status write_bytes_atomic(const std::string& path, std::string_view bytes) {
@@ -184,8 +221,10 @@ Status write_files_atomic(const std::vector<FileToWrite>& files, const std::func
                           size_t* failed) {
   std::vector<std::string> temporaries;
   auto discard = [&](size_t from) {
-    for (size_t i = from; i < temporaries.size(); ++i)
+    for (size_t i = from; i < temporaries.size(); ++i) {
       ::unlink(temporaries[i].c_str());
+      unregister_live(temporaries[i]);
+    }
   };
   for (const FileToWrite& f : files) {
     std::string tmp;

@@ -23,6 +23,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <unordered_map>
 
 namespace aam {
 
@@ -104,7 +106,7 @@ void sort_extras(Document& doc) {
 }
 
 std::string quote(std::string_view s) {
-  return "'" + std::string(s) + "'";
+  return quote_text(s);
 }
 
 class Reader {
@@ -117,8 +119,17 @@ public:
       parse_file();
       result.document = std::move(doc_);
     } catch (const ParseError& e) {
-      pending_.push_back({Severity::Error, e.offset, e.expected, e.found, e.note});
+      error_ = Pending{Severity::Error, e.offset, e.expected, e.found, e.note};
     }
+    // One line per kind of warning that was cut short, then the error.
+    for (const std::string& expected : dropped_kinds_) {
+      const WarningKind& kind = warning_kinds_[expected];
+      pending_.push_back({Severity::Warning, kind.first_dropped, expected,
+                          std::to_string(kind.count - kMaxWarningsPerKind) + " more like the " +
+                              std::to_string(kMaxWarningsPerKind) + " above, from here on",
+                          "not listed one by one"});
+    }
+    if (error_) pending_.push_back(std::move(*error_));
     // Warnings come in parse order, so offsets increase; locate them in one
     // go (the error may point back, e.g. to a count, and costs one rescan).
     result.diagnostics.reserve(pending_.size());
@@ -153,6 +164,18 @@ private:
     if (options_.strict)
       fail(at, std::move(expected), std::move(found),
            note.empty() ? "a warning, fatal in strict mode" : note + " (fatal in strict mode)");
+    // note: a file of a million stray braces must not cost a million stored
+    // messages (gigabytes, and a log nobody reads): each kind of warning,
+    // told apart by what was expected, is kept kMaxWarningsPerKind times,
+    // then counted.
+    WarningKind& kind = warning_kinds_[expected];
+    if (++kind.count > kMaxWarningsPerKind) {
+      if (kind.count == kMaxWarningsPerKind + 1) {
+        kind.first_dropped = c_.offset_of(at);
+        dropped_kinds_.push_back(expected);
+      }
+      return;
+    }
     pending_.push_back(
         {Severity::Warning, c_.offset_of(at), std::move(expected), std::move(found), std::move(note)});
   }
@@ -1450,6 +1473,16 @@ private:
   ReadOptions options_;
   bool binary_ = false;
   Document doc_;
+  /// How many warnings of one kind (one `expected` text) were seen, and
+  /// where the first one not stored was.
+  struct WarningKind {
+    size_t count = 0;
+    size_t first_dropped = 0;
+  };
+  static constexpr size_t kMaxWarningsPerKind = 100;
+  std::unordered_map<std::string, WarningKind> warning_kinds_;
+  std::vector<std::string> dropped_kinds_; ///< kinds over the limit, in the order they went over
+  std::optional<Pending> error_;
   std::vector<Pending> pending_;
 };
 

@@ -361,22 +361,43 @@ TEST(Simplify, FlatShadedPlanesSimplifyAsSmoothOnes) {
     EXPECT_EQ(t.smoothing, 0u);
 }
 
-TEST(Simplify, FlatShadedFacetsAreHardEdges) {
-  // A faceted sphere with mask 0: no two faces share a plane, every edge
-  // is a hard edge of the rendering, so nothing may collapse.
+TEST(Simplify, EdgesBetweenFlatFacesAreGeometryNotShadingBorders) {
+  // A faceted sphere, every mask 0 (flat-shaded): each face's normal follows
+  // its plane, and so will each face of the result, so an edge between two
+  // flat faces carries no shading of its own (its dihedral angle is in the
+  // quadrics). It simplifies as the smooth sphere does, and stays flat.
   Object o = sphere_object(16, 8, 0.0);
   for (Triangle& t : o.groups[0].triangles)
     t.smoothing = 0;
   Document doc = one_object_doc(o);
-  const Document before = doc;
+  const size_t before = doc.triangle_count();
   const SimplifyReport r = run(doc, with_ratio(0.25));
-  EXPECT_EQ(r.collapses, 0u);
-  EXPECT_EQ(doc.triangle_count(), before.triangle_count());
-  // With the same masks as 1 (one smoothing group) the sphere simplifies.
-  Object smooth = sphere_object(16, 8, 0.0);
-  Document smooth_doc = one_object_doc(smooth);
-  run(smooth_doc, with_ratio(0.25));
-  EXPECT_LT(smooth_doc.triangle_count(), before.triangle_count() / 2);
+  EXPECT_GT(r.collapses, 0u);
+  EXPECT_LE(doc.triangle_count(), before / 4 + 1);
+  EXPECT_EQ(r.smoothing_edges, 0u);
+  EXPECT_EQ(r.limit, "") << "the target was reached";
+  for (const Triangle& t : doc.objects[0].groups[0].triangles)
+    EXPECT_EQ(t.smoothing, 0u);
+}
+
+TEST(Simplify, ABorderBetweenFlatAndSmoothFacesStaysAFeatureLine) {
+  // A flat 10 x 10 grid, the left half (x < 0.5) mask 0 (flat), the right
+  // half mask 1 (smooth): they shade apart, so x = 0.5 is a feature line as
+  // between two smoothing groups (SmoothingBorderInAPlaneIsAFeatureLine).
+  Document doc = one_object_doc(grid_object(10, 10));
+  for (Triangle& t : doc.objects[0].groups[0].triangles) {
+    float x = 0;
+    for (uint32_t v : t.v)
+      x += doc.objects[0].positions[v].x / 3;
+    t.smoothing = x < 0.5f ? 0u : 1u;
+  }
+  SimplifyOptions options;
+  options.ratio = 0;
+  options.target_triangles = 1;
+  options.max_error = 0.01;
+  const SimplifyReport r = run(doc, options);
+  EXPECT_EQ(doc.triangle_count(), 4u);
+  EXPECT_EQ(r.smoothing_edges, 10u) << "the ten grid edges on x = 0.5";
 }
 
 TEST(Simplify, SquareCornersCostErrorSoMaxErrorKeepsThem) {
@@ -475,6 +496,24 @@ Document six_group_cube(bool presplit) {
     g.triangles.push_back(tri(q[0], q[2], q[3], 1u << f));
   }
   return one_object_doc(std::move(o));
+}
+
+TEST(Simplify, ATargetMissedByMoreThanATenthSaysWhatHeldIt) {
+  // The cube with six smoothing groups keeps its 12 triangles whatever the
+  // target (every edge is a smoothing border): the report says so and names
+  // the parameter that releases it.
+  Document doc = six_group_cube(false);
+  const SimplifyReport r = run(doc, with_ratio(0.25));
+  EXPECT_EQ(doc.triangle_count(), 12u);
+  EXPECT_EQ(r.smoothing_edges, 12u) << "the cube's 12 edges; each face's diagonal lies inside its group";
+  EXPECT_NE(r.limit.find("smoothing-border edges (keep_smoothing=false releases them)"), std::string::npos)
+      << r.limit;
+  // With max_error as the stop, the limit names max_error instead.
+  Document bump = one_object_doc(sphere_object(16, 8, 0.0));
+  SimplifyOptions tight = with_ratio(0.05);
+  tight.max_error = 1e-6;
+  const SimplifyReport t = run(bump, tight);
+  EXPECT_NE(t.limit.find("max_error"), std::string::npos) << t.limit;
 }
 
 TEST(Simplify, CubeWithSixSmoothingGroupsKeepsItsCorners) {

@@ -85,10 +85,13 @@ struct FilterInfo {
 /// document level by level (an LOD chain, aam/host/plan.h) sets these on its
 /// reducing step, whichever filter that is. A filter that reduces triangles
 /// should name its targets so.
-inline constexpr std::string_view kTargetTrianglesParam =
-    "target_triangles"; ///< Int: keep at most N triangles
-inline constexpr std::string_view kRatioParam =
-    "ratio"; ///< Float: keep this fraction (0..1] of the triangles
+/// Int: keep at most N triangles.
+inline constexpr std::string_view kTargetTrianglesParam = "target_triangles";
+/// Float: keep this fraction (0..1] of the triangles.
+inline constexpr std::string_view kRatioParam = "ratio";
+/// Output, text: why a reducing step stopped well above its target (empty
+/// when it did not); a plan passes it on to the user.
+inline constexpr std::string_view kLimitOutput = "limit";
 
 /// The values of a filter's parameters: every parameter of the FilterInfo it
 /// was made for has one (its default unless set). Setting checks the type,

@@ -242,6 +242,11 @@ public:
     return add(name, help, [member](const Report& r) { return OutputValue{static_cast<double>(r.*member)}; });
   }
 
+  /// A std::string member, reported as text.
+  OutputTable& text(std::string_view name, std::string Report::*member, std::string_view help) {
+    return add(name, help, [member](const Report& r) { return OutputValue{r.*member}; });
+  }
+
   /// A value computed from the report (a distance from a fraction, a mode
   /// name from a flag).
   OutputTable& computed(std::string_view name, std::string_view help, OutputValue (*value)(const Report&)) {

@@ -38,7 +38,11 @@ struct ReadResult {
   /// Set when the input parsed without errors (warnings allowed).
   std::optional<Document> document;
   /// Warnings in file order, then at most one error (the reader stops at the
-  /// first error: later messages would only be consequences of it).
+  /// first error: later messages would only be consequences of it). At most
+  /// 100 warnings of one kind (one `expected` text) are kept; for a kind
+  /// with more, one further warning at the first one not kept counts the
+  /// rest (these come after the others), so a file of a million stray braces
+  /// costs no more than a few hundred messages.
   std::vector<Diagnostic> diagnostics;
 
   bool ok() const { return document.has_value(); }
@@ -121,6 +125,13 @@ Status write_bytes_atomic(const std::string& path, std::string_view bytes);
 Status write_temporary(const std::string& path, std::string_view bytes, std::string* temporary);
 /// Renames a temporary from write_temporary onto `path`; removes it on failure.
 Status rename_temporary(const std::string& temporary, const std::string& path);
+
+/// Removes every temporary write_temporary made that is not renamed or
+/// removed yet. Async-signal-safe (unlink only, no allocation): for a
+/// program's SIGTERM or second-SIGINT handler, so that a killed run leaves
+/// no `OUT.tmp-XXXXXX` behind. Best effort: up to 256 temporaries at once,
+/// paths shorter than 4096 bytes.
+void remove_live_temporaries() noexcept;
 
 /// One file of write_files_atomic: its path and its bytes (which must stay
 /// alive during the call).

@@ -34,7 +34,15 @@ struct PlanOutput {
   size_t level = 0;
   double ratio = 0;
   size_t target = 0;
+  /// The level ended more than 10 % above its target (missed_target).
+  bool missed = false;
+  /// Then, what the reducing step said held it (its kLimitOutput), or "".
+  std::string limit;
 };
+
+/// True when `triangles` is more than 10 % above `target`: a level that
+/// missed its target enough for the user to hear about it.
+bool missed_target(size_t triangles, size_t target);
 
 struct PlanResult {
   /// Ok; Cancelled; or the failing step's status ("weld: ...").

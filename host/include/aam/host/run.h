@@ -69,10 +69,12 @@ struct RunResult {
 /// before: the caller must not write it.
 RunResult run_steps(Document& doc, const std::vector<Step>& steps, RunObserver* observer = nullptr);
 
-/// Installs a SIGINT handler that makes interrupt_requested() true, so the
-/// running filter stops at its next progress report and nothing is
-/// written. The handler is one-shot (SA_RESETHAND): a second Ctrl-C kills
-/// the process as usual, for a filter that never reports progress.
+/// Installs the signal handlers of a run: the first SIGINT makes
+/// interrupt_requested() true, so the running filter stops at its next
+/// progress report and nothing is written. A second SIGINT (for a filter
+/// that never reports progress), SIGTERM or SIGHUP ends the process as the
+/// default action would, after removing the temporaries of writes in
+/// progress (aam::remove_live_temporaries), so no `OUT.tmp-XXXXXX` is left.
 void install_interrupt_handler();
 
 /// True once SIGINT arrived after install_interrupt_handler(), or after
