@@ -30,37 +30,23 @@ struct CompareOptions {
   bool json = false;
   size_t samples = measure::kDefaultSamples;
   double hausdorff_error = measure::kDefaultHausdorffError;
+  bool lenient = false;
 };
 
-/// A document read from any format `convert` reads: by extension, AAM for
-/// any other extension (as `info` reads AAM whatever the extension).
+/// A document read from any format aamopt reads, by its content (load_input).
 struct Input {
   std::optional<Document> doc;
   Format format = Format::Aam;
   int exit_code = kExitOk;
 };
 
-Input read_input(const std::string& path) {
+Input read_input(const std::string& path, bool lenient) {
   Input in;
-  in.format = format_from_path(path).value_or(Format::Aam);
-  if (in.format == Format::Aam) {
-    LoadedAam loaded = load_aam(path, false);
-    print_diagnostics(stderr, loaded.diagnostics);
-    in.doc = std::move(loaded.document);
-    in.exit_code = loaded.exit_code;
-    return in;
-  }
-  Document doc;
-  std::error_code ec;
-  Status s = std::filesystem::is_directory(path, ec)
-                 ? Status::io(path + ": is a directory")
-                 : read_mesh_file(path, in.format, std::filesystem::path(path).stem().string(), &doc);
-  if (!s.ok()) {
-    print_status_error(path, s);
-    in.exit_code = s.code == Status::Code::IoError ? kExitIoError : kExitInvalidInput;
-    return in;
-  }
-  in.doc = std::move(doc);
+  LoadedAam loaded = load_input(path, InputOptions{false, lenient});
+  print_diagnostics(stderr, loaded.diagnostics);
+  in.format = loaded.format;
+  in.doc = std::move(loaded.document);
+  in.exit_code = loaded.exit_code;
   return in;
 }
 
@@ -135,9 +121,9 @@ void print_human(const CompareOptions& o, const Input& a, const Input& b, const 
 }
 
 int run_compare(const CompareOptions& o) {
-  Input a = read_input(o.a);
+  Input a = read_input(o.a, o.lenient);
   if (!a.doc) return a.exit_code;
-  Input b = read_input(o.b);
+  Input b = read_input(o.b, o.lenient);
   if (!b.doc) return b.exit_code;
 
   measure::DistanceOptions options;
@@ -185,6 +171,8 @@ Command register_compare(CLI::App& parent) {
   app->add_option("A", options->a, "The reference mesh (AAM, OBJ, PLY, OFF or STL)")->required();
   app->add_option("B", options->b, "The mesh to measure against it, e.g. a simplification")->required();
   app->add_flag("--json", options->json, "Print JSON instead (shape: docs/cli.md, key \"schema\")");
+  app->add_flag("--lenient", options->lenient,
+                "OBJ, PLY, OFF input: drop invalid faces (counted in a warning) instead of failing");
   app->add_option("--samples", options->samples,
                   "Quadrature points per surface for the mean and RMS (at least one per triangle)")
       ->check(CLI::Range(size_t(1), size_t(100000000)))

@@ -33,6 +33,7 @@ struct ConvertOptions {
   bool in_place = false;
   bool quiet = false;
   bool no_normals = false;
+  bool lenient = false;
   // Which of the above were given (CLI11 counts, copied before run).
   bool eol_given = false, precision_given = false;
 };
@@ -44,26 +45,30 @@ int usage(std::string_view message) {
 
 /// What `convert --help` says each format keeps and loses.
 const char* formats_help() {
-  return "Formats, by extension (any case):\n"
+  return "Formats (an input by its content, OUT by its extension, any case):\n"
          "  .aam  AAM, text or binary: everything is kept (materials, both UV layers,\n"
          "        smoothing groups, groups, objects, frames, tracks, unknown lines).\n"
-         "  .obj  Wavefront OBJ: frame-0 positions as stored (no TM applied), triangles,\n"
-         "        UV layer 0 as `vt` (`f v/vt`, one `vt` per distinct UV) and the normals\n"
-         "        the smoothing groups give, as `vn` (unless --no-normals).\n"
-         "        Lost: materials, UV layer 1 (lighting map), the smoothing masks, groups\n"
-         "        and objects (all objects become one mesh), frames 1.., tracks, names.\n"
-         "  .ply  PLY, ASCII or --binary: positions, triangles and per-vertex normals\n"
-         "        (vertices split where the smoothing groups give a corner another\n"
-         "        normal; unless --no-normals). Lost: UV layer 0 too, and all OBJ loses.\n"
-         "  .off  OFF: positions and triangles. Lost: as PLY.\n"
-         "  .stl  STL, ASCII or --binary: triangles only (corners stored per triangle and\n"
-         "        merged by position when read back). Lost: as PLY.\n"
+         "  .obj  Wavefront OBJ. Written: frame-0 positions as stored (no TM applied),\n"
+         "        triangles, UV layer 0 as `vt` (one per distinct UV) and the normals the\n"
+         "        smoothing groups give, as `vn` (unless --no-normals); lost: materials,\n"
+         "        UV layer 1 (lighting map), the smoothing masks, groups and objects (all\n"
+         "        objects become one mesh), frames 1.., tracks, names. Read: objects (`o`),\n"
+         "        groups (`g`, `usemtl`), materials (`mtllib`: Kd, Ka, Ks, d/Tr, Ns, map_Kd),\n"
+         "        smoothing groups (`s`), UVs and normals; polygons are triangulated (fan when\n"
+         "        convex, ear clipping otherwise), each corner keeping its UV and normal.\n"
+         "  .ply  PLY, ASCII or --binary. Written: positions, triangles and per-vertex\n"
+         "        normals (vertices split where the smoothing groups give a corner another\n"
+         "        normal; unless --no-normals); lost: UV layer 0 too, and all OBJ loses.\n"
+         "        Read: positions, faces (fans) and triangle strips, vertex UVs.\n"
+         "  .off  OFF: positions and triangles (read: [ST][C][N]OFF, vertex UVs). Lost: as PLY.\n"
+         "  .stl  STL, ASCII or --binary: triangles only (corners merged by position when\n"
+         "        read back). Lost: as PLY.\n"
          "  Floats are written with 9 significant digits: every value reads back exactly.\n"
-         "  Reading OBJ/PLY/OFF/STL gives one object named after the file, no material\n"
-         "  (MatID -1), one group (id 0), smoothing mask 0; polygons are triangulated;\n"
-         "  PLY triangle strips (`tristrips`) are decoded; OBJ `vt` and PLY/OFF vertex\n"
-         "  UVs become UV layer 0; normals, colors, `g`, `s` and `usemtl` are ignored.\n"
-         "  A file with no faces is invalid input.\n";
+         "  PLY, OFF and STL read as one object named after the file, no material (MatID\n"
+         "  -1), one group (id 0), smoothing mask 0 and no SmGEnabled. An invalid face (an\n"
+         "  index out of range or 0, fewer than 3 corners) is an error at its line and\n"
+         "  column; --lenient drops such faces and says how many. A file with no faces,\n"
+         "  or whose content is none of these formats, is invalid input.\n";
 }
 
 /// The render normals for OBJ and PLY: `doc` through the normals filter
@@ -115,10 +120,7 @@ int run_convert(ConvertOptions o) {
     if (!o.in_place) return usage("OUT is missing (give OUT, or --in-place to rewrite IN)");
     o.out = o.in;
   }
-  std::optional<Format> in_format = format_from_path(o.in);
   std::optional<Format> out_format = format_from_path(o.out);
-  if (!in_format)
-    return usage(fmt::format("{}: unknown input format; expected {}", o.in, known_extensions()));
   if (!out_format)
     return usage(fmt::format("{}: unknown output format; expected {}", o.out, known_extensions()));
   if (o.binary && !format_has_binary(*out_format))
@@ -142,20 +144,11 @@ int run_convert(ConvertOptions o) {
     return kExitIoError;
   }
 
-  // Read.
-  Document doc;
-  if (*in_format == Format::Aam) {
-    LoadedAam in = load_aam(o.in, false);
-    print_diagnostics(stderr, in.diagnostics);
-    if (!in.document) return in.exit_code;
-    doc = std::move(*in.document);
-  } else {
-    std::string name = std::filesystem::path(o.in).stem().string();
-    if (Status s = read_mesh_file(o.in, *in_format, name, &doc); !s.ok()) {
-      print_status_error(o.in, s);
-      return s.code == Status::Code::IoError ? kExitIoError : kExitInvalidInput;
-    }
-  }
+  // Read, by what IN is (not by its extension).
+  LoadedAam in = load_input(o.in, InputOptions{false, o.lenient});
+  print_diagnostics(stderr, in.diagnostics);
+  if (!in.document) return in.exit_code;
+  Document doc = std::move(*in.document);
 
   // Write.
   std::string encoding;
@@ -206,7 +199,8 @@ Command register_convert(CLI::App& parent) {
   auto options = std::make_shared<ConvertOptions>();
   CLI::App* app = parent.add_subcommand(
       "convert", "Re-encode an AAM file, or convert AAM to and from OBJ, PLY, OFF, STL.");
-  app->add_option("IN", options->in, "Input file; its format comes from its extension")->required();
+  app->add_option("IN", options->in, "Input file: AAM, OBJ, PLY, OFF or STL, read as what its content is")
+      ->required();
   app->add_option("OUT", options->out, "Output file, format from its extension (omit with --in-place)");
   CLI::Option* binary = app->add_flag("--binary", options->binary, "Binary encoding (AAM, PLY, STL)");
   CLI::Option* text = app->add_flag("--text", options->text, "Text encoding (the default)");
@@ -224,6 +218,8 @@ Command register_convert(CLI::App& parent) {
   app->add_flag("--no-normals", options->no_normals,
                 "OBJ and PLY output without normals (by default they get the render normals of the "
                 "smoothing groups: OBJ `vn` per corner, PLY `nx ny nz` per vertex)");
+  app->add_flag("--lenient", options->lenient,
+                "OBJ, PLY, OFF input: drop invalid faces (counted in a warning) instead of failing");
   app->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
   app->footer(std::string(formats_help()) +
               "\nAAM output is text with CR LF line ends (the exporters' style) unless --binary or\n"

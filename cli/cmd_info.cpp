@@ -19,6 +19,7 @@ namespace {
 struct InfoOptions {
   std::string file;
   bool json = false;
+  bool lenient = false;
 };
 
 std::string box_text(const Box& box) {
@@ -32,8 +33,9 @@ public:
   HumanReport(const Document& doc, const std::vector<CheckedTexture>& textures)
       : doc_(doc), textures_(textures) {}
 
-  void print(const std::string& path) {
+  void print(const std::string& path, const std::string& reader) {
     fmt::print("{}\n", path);
+    fmt::print("  read by:    {}\n", reader);
     fmt::print("  header:     {}\n", doc_.header == Header::None ? "none" : header_tag(doc_.header));
     fmt::print("  encoding:   {}, {} line ends\n", encoding_name(doc_.encoding),
                doc_.encoding == Encoding::Binary ? "lf" : line_end_name(doc_.line_end));
@@ -78,8 +80,8 @@ private:
   }
 
   void object(const Object& o) {
-    fmt::print("    Obj {} \"{}\" (parent {}, MatID {}): {}, {}, {} in {}\n", o.id, printable(o.name), o.parent,
-               o.material_id, plural(o.positions.size(), "vertex", "vertices"),
+    fmt::print("    Obj {} \"{}\" (parent {}, MatID {}): {}, {}, {} in {}\n", o.id, printable(o.name),
+               o.parent, o.material_id, plural(o.positions.size(), "vertex", "vertices"),
                plural(o.tex_coords.size(), "texture vertex", "texture vertices"),
                plural(o.triangle_count(), "triangle", "triangles"),
                plural(o.groups.size(), "group", "groups"));
@@ -105,7 +107,7 @@ private:
 };
 
 int run_info(const InfoOptions& options) {
-  LoadedAam in = load_aam(options.file, false);
+  LoadedAam in = load_input(options.file, InputOptions{false, options.lenient});
   if (!in.document) {
     print_diagnostics(stderr, in.diagnostics);
     return in.exit_code;
@@ -113,10 +115,13 @@ int run_info(const InfoOptions& options) {
   const Document& doc = *in.document;
   const std::vector<CheckedTexture> textures = check_textures(doc, in.path);
   if (options.json) {
-    fmt::print("{}\n", host::json_text(info_json(doc, textures, in.diagnostics)));
+    nlohmann::ordered_json j = info_json(doc, textures, in.diagnostics);
+    j["format"] = format_key(in.format);
+    j["reader"] = in.reader;
+    fmt::print("{}\n", host::json_text(j));
     return kExitOk;
   }
-  HumanReport(doc, textures).print(in.path);
+  HumanReport(doc, textures).print(in.path, in.reader);
   std::vector<Diagnostic> messages = in.diagnostics;
   for (const CheckedTexture& t : textures)
     if (!t.exists) messages.push_back(missing_texture_note(in.path, t));
@@ -134,8 +139,12 @@ Command register_info(CLI::App& parent) {
   auto options = std::make_shared<InfoOptions>();
   CLI::App* app = parent.add_subcommand(
       "info", "Describe an AAM file: header, encoding, materials, objects, counts, bounding boxes.");
-  app->add_option("FILE", options->file, "The AAM file (text or binary, any extension)")->required();
+  app->add_option("FILE", options->file,
+                  "The file: AAM (text or binary), OBJ, PLY, OFF or STL, by its content")
+      ->required();
   app->add_flag("--json", options->json, "Print JSON instead (shape: docs/cli.md, key \"schema\")");
+  app->add_flag("--lenient", options->lenient,
+                "OBJ, PLY, OFF input: drop invalid faces (counted in a warning) instead of failing");
   app->footer("Prints the header and encoding, the materials with their sub-materials and textures\n"
               "(a texture file missing next to FILE is a note, never a failure), each object with\n"
               "its vertex, texture-vertex, triangle and group counts, UV streams per group, frames\n"

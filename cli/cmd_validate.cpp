@@ -23,7 +23,7 @@ int run_validate(const ValidateOptions& options) {
   int code = kExitOk;
   size_t failed = 0, warnings = 0, notes = 0;
   for (const std::string& file : options.files) {
-    LoadedAam in = load_aam(file, options.strict);
+    LoadedAam in = load_input(file, InputOptions{options.strict, false});
     std::vector<Diagnostic> messages = in.diagnostics;
     if (in.document)
       for (const CheckedTexture& t : check_textures(*in.document, in.path))

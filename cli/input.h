@@ -4,6 +4,7 @@
 #pragma once
 
 #include <aam/aamio.h>
+#include <aam/mesh_files.h>
 
 #include <optional>
 #include <string>
@@ -13,6 +14,8 @@ namespace aam::cli {
 
 struct LoadedAam {
   std::string path;
+  Format format = Format::Aam;         ///< what the file is, from its content
+  std::string reader;                  ///< which reader read it, for `info`: "aamio AAM reader (text)"
   std::optional<Document> document;    ///< set when the file parsed without errors
   std::vector<Diagnostic> diagnostics; ///< reader warnings, then the error if any
   int exit_code = 0;                   ///< kExitOk, kExitInvalidInput or kExitIoError
@@ -23,6 +26,22 @@ struct LoadedAam {
 /// diagnostic; a parse error kExitInvalidInput. `strict` turns warnings into
 /// errors (ReadOptions::strict).
 LoadedAam load_aam(const std::string& path, bool strict);
+
+/// What `--lenient` and `--strict` ask of load_input.
+struct InputOptions {
+  bool strict = false;  ///< AAM: warnings are errors
+  bool lenient = false; ///< OBJ, PLY, OFF: invalid faces dropped and counted (a warning), not an error
+};
+
+/// Reads any input aamopt understands, by what its first bytes are (AAM,
+/// OBJ, PLY, OFF, STL; sniff_file_format), whatever its extension: AAM with
+/// libaamio's reader, the others with aamio::interop's (read_mesh_file, one
+/// object named after the file's stem for PLY, OFF and STL). A file that is
+/// none of them is invalid input (kExitInvalidInput, naming the formats);
+/// one that cannot be read kExitIoError. The mesh readers' warnings
+/// (lenient drops, material libraries that cannot be read, ...) become
+/// warning diagnostics; their errors one error diagnostic.
+LoadedAam load_input(const std::string& path, const InputOptions& options);
 
 /// A texture the materials name, and whether it was found.
 struct CheckedTexture {

@@ -45,6 +45,8 @@ OutputOptions add_output_options(CLI::App* app, OutputFlags& flags) {
                       "the identical float)")
           ->check(CLI::Range(0, 20));
   app->add_flag("--in-place", flags.in_place, "Allow OUT to be IN (or omit -o): rewrite IN atomically");
+  app->add_flag("--lenient", flags.lenient,
+                "OBJ, PLY, OFF input: drop invalid faces (counted in a warning) instead of failing");
   app->add_flag("-q,--quiet", flags.quiet,
                 "No progress bar, no summary lines (warnings and errors still print)");
   return o;
@@ -158,8 +160,9 @@ int plan_targets(const SessionRequest& request, Targets* targets) {
   const bool wants_text = o.eol_given || o.precision_given || request.output.line_end.has_value() ||
                           request.output.precision.has_value();
   if (o.binary && (o.eol_given || o.precision_given))
-    return usage_error(cmd, fmt::format("{} applies to text output only (binary AAM uses LF and exact floats)",
-                                        o.eol_given ? "--eol" : "--precision"));
+    return usage_error(cmd,
+                       fmt::format("{} applies to text output only (binary AAM uses LF and exact floats)",
+                                   o.eol_given ? "--eol" : "--precision"));
   if (o.binary)
     targets->encoding = Encoding::Binary;
   else if (o.text || (wants_text && !(request.output.encoding == Encoding::Binary)))
@@ -241,7 +244,8 @@ int report_missed_targets(const SessionRequest& request, const host::PlanResult&
 /// written (a failure writes nothing). Returns an ExitCode.
 int measure_outputs(const Document& original, const host::PlanResult& result, const Targets& targets,
                     measure::DistanceOptions options, const std::string& in, const std::string& not_written,
-                    SessionObserver& observer, std::vector<std::optional<measure::SurfaceDistance>>* measured) {
+                    SessionObserver& observer,
+                    std::vector<std::optional<measure::SurfaceDistance>>* measured) {
   const measure::TriangleSoup from = measure::soup_from_document(original);
   options.diagonal = document_diagonal(original);
   for (size_t i = 0; i < result.outputs.size(); ++i) {
@@ -310,7 +314,7 @@ int run_session(const SessionRequest& request) {
   Targets targets;
   if (int code = plan_targets(request, &targets); code != kExitOk) return code;
 
-  LoadedAam loaded = load_aam(in, false);
+  LoadedAam loaded = load_input(in, InputOptions{false, request.flags.lenient});
   print_diagnostics(stderr, loaded.diagnostics);
   if (!loaded.document) return loaded.exit_code;
   output_encoding(*loaded.document, &targets);
@@ -344,7 +348,8 @@ int run_session(const SessionRequest& request) {
   // run_steps checked every document after every step; measure, then write.
   std::vector<std::optional<measure::SurfaceDistance>> measured;
   if (original)
-    if (int code = measure_outputs(*original, result, targets, *request.compare, in, not_written, observer, &measured);
+    if (int code = measure_outputs(*original, result, targets, *request.compare, in, not_written, observer,
+                                   &measured);
         code != kExitOk)
       return code;
   std::vector<std::string> bytes;

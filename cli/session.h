@@ -26,6 +26,7 @@ struct OutputFlags {
   int precision = -1;
   bool in_place = false;
   bool quiet = false;
+  bool lenient = false; ///< --lenient: an OBJ, PLY or OFF IN drops invalid faces (a warning)
   // Which of the above were given (filled from the CLI11 counts before run).
   bool eol_given = false, precision_given = false;
 };
@@ -36,7 +37,8 @@ struct OutputOptions {
   CLI::Option* precision = nullptr;
 };
 
-/// Adds -o, --json, --binary, --text, --eol, --precision, --in-place, -q.
+/// Adds -o, --json, --binary, --text, --eol, --precision, --in-place, -q,
+/// --lenient.
 OutputOptions add_output_options(CLI::App* app, OutputFlags& flags);
 
 /// Copies the counts of `options` into `flags` and lower-cases --eol.

@@ -1,5 +1,10 @@
-# The libFuzzer target for the reader (AAM_FUZZ=ON, clang only) and a ctest
-# that replays its corpus under ASan+UBSan. scripts/fuzz.sh drives both.
+# The libFuzzer targets (AAM_FUZZ=ON, clang only), one per reader, and
+# ctests that replay their corpora under ASan+UBSan. scripts/fuzz.sh drives
+# them:
+#   fuzz_reader     the AAM reader (text and binary)      corpus/
+#   fuzz_ply_off    the PLY and OFF readers (interop)     corpus_mesh/
+#   fuzz_obj_stl    the OBJ (and MTL) and STL readers     corpus_mesh/
+#   fuzz_pipeline   pipeline files and ID:key=value steps corpus_pipeline/
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "AAM_FUZZ needs clang's libFuzzer: configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
@@ -14,13 +19,24 @@ set(AAM_FUZZ_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefin
 # the target (not CMAKE_CXX_FLAGS) so it holds however the dir is configured;
 # whatever else links aamio here (tests, the CLI, when a build dir has both
 # AAM_FUZZ and AAM_BUILD_TESTS on) gets the sanitizer runtimes it now needs.
-target_compile_options(aamio PRIVATE -fsanitize=fuzzer-no-link ${AAM_FUZZ_SANITIZE})
-target_link_options(aamio INTERFACE -fsanitize=address,undefined)
+foreach(lib aamio aamio_interop aamio_filter aam_host aam_filters)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${AAM_FUZZ_SANITIZE})
+  target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+endforeach()
 
-add_executable(fuzz_reader fuzz_reader.cpp)
-target_compile_options(fuzz_reader PRIVATE -fsanitize=fuzzer ${AAM_FUZZ_SANITIZE})
-target_link_options(fuzz_reader PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_reader PRIVATE aamio aam_warnings)
+function(aam_fuzz_target name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${AAM_FUZZ_SANITIZE})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE ${ARGN} aam_warnings)
+endfunction()
+aam_fuzz_target(fuzz_reader aamio)
+aam_fuzz_target(fuzz_ply_off aamio_interop)
+aam_fuzz_target(fuzz_obj_stl aamio_interop)
+aam_fuzz_target(fuzz_pipeline aam_host aam_filters)
+# The mesh readers are internal to interop: their targets reach into its sources.
+target_include_directories(fuzz_ply_off PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
+target_include_directories(fuzz_obj_stl PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
 
 # Same cache entry as tests/ (which may be off in a fuzz-only build dir).
 set(AAM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
@@ -34,3 +50,13 @@ add_test(NAME fuzz_replay_corpus
           "-DDIRS=${CMAKE_CURRENT_SOURCE_DIR}/corpus;${AAM_SHARED_DIR}/data/aam-real"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/replay.cmake)
 set_tests_properties(fuzz_replay_corpus PROPERTIES LABELS fuzz TIMEOUT 600)
+
+foreach(pair "fuzz_ply_off|corpus_mesh" "fuzz_obj_stl|corpus_mesh" "fuzz_pipeline|corpus_pipeline")
+  string(REPLACE "|" ";" parts "${pair}")
+  list(GET parts 0 target)
+  list(GET parts 1 corpus)
+  add_test(NAME ${target}_replay
+    COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${target}> "-DDIRS=${CMAKE_CURRENT_SOURCE_DIR}/${corpus}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/replay.cmake)
+  set_tests_properties(${target}_replay PROPERTIES LABELS fuzz TIMEOUT 600)
+endforeach()

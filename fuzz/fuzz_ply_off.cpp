@@ -11,8 +11,9 @@
 //
 // Build (not part of CMake yet):
 //   clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -Ilibaamio/include
-//     -Ilibaamio/interop/src fuzz/fuzz_ply_off.cpp libaamio/interop/src/ply_reader.cpp
-//     libaamio/interop/src/off_reader.cpp -Lbuild -laamio -Wl,-rpath,build
+//     -Ilibaamio/interop/include -Ilibaamio/interop/src fuzz/fuzz_ply_off.cpp
+//     libaamio/interop/src/ply_reader.cpp libaamio/interop/src/off_reader.cpp -Lbuild -laamio
+//     -Wl,-rpath,build
 #include "off_reader.h"
 #include "ply_reader.h"
 
@@ -123,7 +124,17 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  check("read_ply", "fuzz.ply", aam::interop::read_ply, bytes);
-  check("read_off", "fuzz.off", aam::interop::read_off, bytes);
+  // note: through lambdas, since the readers take a last parameter (the
+  // options) with a default, which a function pointer does not carry.
+  check(
+      "read_ply", "fuzz.ply",
+      [](std::string_view b, const std::string& f, const std::string& o, aam::Document* d,
+         aam::interop::MeshReadStats* s) { return aam::interop::read_ply(b, f, o, d, s); },
+      bytes);
+  check(
+      "read_off", "fuzz.off",
+      [](std::string_view b, const std::string& f, const std::string& o, aam::Document* d,
+         aam::interop::MeshReadStats* s) { return aam::interop::read_off(b, f, o, d, s); },
+      bytes);
   return 0;
 }

@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -70,11 +71,17 @@ void free_hook(const volatile void* ptr) {
 // The reader promises "no input can make the reader allocate more than a
 // small multiple of its size". A Material is several hundred bytes but can
 // be written in 7 ("Mat# 0\n", brace missing), so legitimate documents reach
-// about 100x (200x with vector growth); 512x plus a fixed allowance for
+// about 150x with vector growth (measured); 256x plus a fixed allowance for
 // small inputs separates that from runaway allocation. The allowance is
 // small so that inputs of a few KB, which the fuzzer explores fastest,
 // already trip it.
-constexpr int64_t kPeakPerInputByte = 512;
+constexpr int64_t kPeakPerInputByte = 256;
+// note: a ratio cannot tell runaway diagnostics from legitimate documents:
+// a file of bare `Mat# N` lines (7 bytes for a ~700-byte Material, with
+// vector growth) reaches about 150x, while one stored warning per stray
+// brace cost about 200x before warnings were capped. The cap itself is
+// checked in check_diagnostics: at most kMaxWarningsPerKind of each kind.
+constexpr size_t kMaxWarningsPerKind = 100;
 constexpr int64_t kPeakAllowance = 1 << 20;
 
 // ---- reporting -------------------------------------------------------------
@@ -142,14 +149,22 @@ void check_diagnostics(const aam::ReadResult& r, std::string_view bytes, const c
   if (!r.diagnostics.empty()) lines.emplace(bytes, is_binary(bytes));
   size_t errors = 0;
   uint64_t last_warning = 0;
+  bool summaries = false;
+  std::map<std::string, size_t> per_kind;
   for (size_t i = 0; i < r.diagnostics.size(); ++i) {
     const aam::Diagnostic& d = r.diagnostics[i];
     if (d.severity == aam::Severity::Error) {
       ++errors;
       if (i + 1 != r.diagnostics.size()) fail("the error comes last");
+    } else if (d.note == "not listed one by one") {
+      // A kind cut short: counted once, after the warnings listed.
+      summaries = true;
+      if (per_kind[d.expected] != kMaxWarningsPerKind) fail("a kind is cut short after 100 warnings");
     } else {
+      if (summaries) fail("the counts of kinds cut short come after the warnings listed");
       if (d.offset < last_warning) fail("warnings in file order");
       last_warning = d.offset;
+      if (++per_kind[d.expected] > kMaxWarningsPerKind) fail("at most 100 warnings of one kind are listed");
     }
     if (d.format().empty() || d.expected.empty()) fail("diagnostics say what was expected");
     if (d.offset > bytes.size()) fail("diagnostics point into the input");

@@ -26,6 +26,7 @@ aam_test(test_spec_examples SOURCES test_spec_examples.cpp LIBS aamio)
 aam_test(test_real_files SOURCES test_real_files.cpp LIBS aamio)
 aam_test(test_data_files SOURCES test_data_files.cpp LIBS aamio)
 aam_test(test_queries SOURCES test_queries.cpp LIBS aamio)
+aam_test(test_file_io SOURCES test_file_io.cpp LIBS aamio)
 aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_interop)
 aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_interop)
 # The PLY and OFF readers are internal to interop; their test reaches into
@@ -34,9 +35,11 @@ aam_test(test_ply_off_readers SOURCES interop/test_ply_off_readers.cpp LIBS aami
 target_include_directories(test_ply_off_readers PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
 aam_test(test_cli SOURCES test_cli.cpp LIBS aamio aam_clitest nlohmann_json::nlohmann_json)
 aam_test(test_cli_files SOURCES test_cli_files.cpp LIBS aam_clitest)
+aam_test(test_cli_hardening SOURCES test_cli_hardening.cpp LIBS aam_clitest nlohmann_json::nlohmann_json)
 # The CLI tests run the real binary.
 add_dependencies(test_cli aamopt)
 add_dependencies(test_cli_files aamopt aam_test_plugins)
+add_dependencies(test_cli_hardening aamopt)
 
 # Filters: the algorithms are called directly (aam_filters); the host and
 # the plugin loading are tested through aam_host.
@@ -72,3 +75,7 @@ set_tests_properties(layers PROPERTIES LABELS layers)
 add_test(NAME filters_doc COMMAND ${CMAKE_COMMAND} -DAAMOPT=$<TARGET_FILE:aamopt>
   -DDOC=${PROJECT_SOURCE_DIR}/docs/filters.md -P ${CMAKE_CURRENT_SOURCE_DIR}/filters_doc_test.cmake)
 set_tests_properties(filters_doc PROPERTIES LABELS filters_doc)
+# The OBJ and STL readers, likewise internal to interop (and OpenMesh's
+# readers, which they replace, for the documents files gave before).
+aam_test(test_obj_stl_readers SOURCES interop/test_obj_stl_readers.cpp LIBS aamio_interop)
+target_include_directories(test_obj_stl_readers PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)

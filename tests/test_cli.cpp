@@ -196,9 +196,8 @@ TEST(Cli, UsageErrorsExitTwoWithOneLineOnStderr) {
       {"convert", in, dir / "o.aam", "--eol", "cr"},
       {"convert", in, dir / "o.aam", "--precision", "99"},
       {"convert", in, dir / "o.aam", "--precision", "x"},
-      {"convert", in, dir / "o.xyz"},               // unknown output format
-      {"convert", dir / "quad.txt", dir / "o.aam"}, // unknown input format
-      {"convert", in, dir / "o.obj", "--binary"},   // OBJ has no binary form
+      {"convert", in, dir / "o.xyz"},             // unknown output format
+      {"convert", in, dir / "o.obj", "--binary"}, // OBJ has no binary form
       {"convert", in, dir / "o.obj", "--eol", "lf"},
       {"convert", in, dir / "o.aam", "--binary", "--eol", "lf"},
   };
@@ -538,7 +537,7 @@ TEST(Cli, InfoJsonHasTheDocumentedShape) {
   std::vector<std::string> documented = {
       "schema",      "header",           "encoding",     "line_end",  "smoothing_groups_enabled",
       "frame_count", "animation_mode",   "frame_labels", "materials", "objects",
-      "totals",      "missing_textures", "diagnostics"};
+      "totals",      "missing_textures", "diagnostics",  "format",    "reader"};
   std::vector<std::string> sorted_documented = documented;
   std::sort(sorted_documented.begin(), sorted_documented.end());
   EXPECT_EQ(keys, sorted_documented);
@@ -551,6 +550,8 @@ TEST(Cli, InfoJsonHasTheDocumentedShape) {
     last = at;
   }
   EXPECT_EQ(j["schema"], "aamopt-info/1");
+  EXPECT_EQ(j["format"], "aam");
+  EXPECT_EQ(j["reader"], "aamio AAM reader");
   EXPECT_EQ(j["header"], "AAM_MESH");
   EXPECT_EQ(j["line_end"], "lf");
   EXPECT_EQ(j["smoothing_groups_enabled"], true);
@@ -993,8 +994,18 @@ TEST(Cli, InvalidMeshFilesExitOne) {
     Outcome r = run({"convert", dir / name, dir / "o.aam"});
     EXPECT_EQ(r.code, 1) << name << "\n" << describe(r);
     ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
-    EXPECT_EQ(r.err_lines()[0].rfind(dir / name + ": error: ", 0), 0u) << r.err;
+    // FILE: error: ..., or with the reader's position FILE:LINE:COL: error: ...
+    const std::string line = r.err_lines()[0];
+    EXPECT_EQ(line.rfind(dir / name + ":", 0), 0u) << r.err;
+    EXPECT_NE(line.find(": error: "), std::string::npos) << r.err;
   }
+  // A file whose content matches no format, whatever its extension, is
+  // invalid input too (exit 1), not a usage error.
+  write_file(dir / "quad.txt", "just some words\n");
+  Outcome r = run({"convert", dir / "quad.txt", dir / "o.aam"});
+  EXPECT_EQ(r.code, 1) << describe(r);
+  EXPECT_NE(r.err.find("expected a file aamopt reads (AAM, OBJ, PLY, OFF or STL)"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(dir / "o.aam"));
 }
 

@@ -56,7 +56,8 @@ std::string bump(int n, uint32_t mask = 1) {
   for (int j = 0; j <= n; ++j)
     for (int i = 0; i <= n; ++i) {
       const double x = double(i) / n, y = double(j) / n;
-      o.positions.push_back({float(x), float(y), float(0.2 * std::exp(-8 * ((x - .5) * (x - .5) + (y - .5) * (y - .5))))});
+      o.positions.push_back(
+          {float(x), float(y), float(0.2 * std::exp(-8 * ((x - .5) * (x - .5) + (y - .5) * (y - .5))))});
     }
   aam::Group g;
   auto v = [&](int i, int j) { return uint32_t(j * (n + 1) + i); };
@@ -83,23 +84,30 @@ TEST(CliHardening, InfoPrintsNamesWithoutTheirControlBytes) {
   EXPECT_EQ(r.out.find('\x07'), std::string::npos);
   EXPECT_NE(r.out.find("evil\\x1b[2J\\x1b]0;title\\x07name"), std::string::npos) << r.out;
   // Valid UTF-8 stays as it is.
-  write_file(dir / "utf8.aam", named_quad("Stra\xc3\x9f" "e"));
+  write_file(dir / "utf8.aam", named_quad("Stra\xc3\x9f"
+                                          "e"));
   r = run({"info", dir / "utf8.aam"});
-  EXPECT_NE(r.out.find("Stra\xc3\x9f" "e"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Stra\xc3\x9f"
+                       "e"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(CliHardening, JsonOutputSurvivesBytesThatAreNotUtf8) {
   TempDir dir;
   // "Stra\xdfe" in Latin-1: the name validates, and --json must not fail on it.
   const std::string latin1 = dir / "caf\xe9.aam";
-  write_file(latin1, named_quad("Stra\xdf" "e"));
+  write_file(latin1, named_quad("Stra\xdf"
+                                "e"));
   Outcome v = run({"validate", latin1});
   EXPECT_EQ(v.code, 0) << describe(v);
   Outcome r = run({"info", "--json", latin1});
   ASSERT_EQ(r.code, 0) << describe(r);
   json j = json::parse(r.out, nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << r.out;
-  EXPECT_EQ(j["objects"][0]["name"], "Stra\xef\xbf\xbd" "e") << "the invalid byte is U+FFFD";
+  EXPECT_EQ(j["objects"][0]["name"], "Stra\xef\xbf\xbd"
+                                     "e")
+      << "the invalid byte is U+FFFD";
   // A report naming a Latin-1 file: written, with OUT, exit 0.
   r = run({"optimize", latin1, "-o", dir / "out.aam", "--json", dir / "r.json", "-q"}, kCoreOnly);
   EXPECT_EQ(r.code, 0) << describe(r);
@@ -115,7 +123,8 @@ TEST(CliHardening, AnOutOfRangeNumberInAPipelineIsAUsageErrorWithItsPosition) {
   write_file(dir / "in.aam", named_quad("q"));
   Outcome r = run({"run", dir / "p.json", dir / "in.aam", "-o", dir / "o.aam"}, kCoreOnly);
   EXPECT_EQ(r.code, 2) << describe(r);
-  EXPECT_NE(r.err.find(dir / "p.json:3:28: error: the number 1e999 is out of range"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(dir / "p.json:3:28: error: the number 1e999 is out of range"), std::string::npos)
+      << r.err;
 }
 
 TEST(CliHardening, NaNIsNoHausdorffError) {
@@ -123,7 +132,8 @@ TEST(CliHardening, NaNIsNoHausdorffError) {
   write_file(dir / "a.aam", named_quad("q"));
   Outcome r = run({"compare", dir / "a.aam", dir / "a.aam", "--hausdorff-error", "nan"});
   EXPECT_EQ(r.code, 2) << describe(r);
-  r = run({"optimize", dir / "a.aam", "-o", dir / "o.aam", "--compare", "--hausdorff-error", "nan"}, kCoreOnly);
+  r = run({"optimize", dir / "a.aam", "-o", dir / "o.aam", "--compare", "--hausdorff-error", "nan"},
+          kCoreOnly);
   EXPECT_EQ(r.code, 2) << describe(r);
   r = run({"optimize", dir / "a.aam", "-o", dir / "o.aam", "--samples", "100"}, kCoreOnly);
   EXPECT_EQ(r.code, 2) << "--samples needs --compare: " << describe(r);
@@ -132,8 +142,8 @@ TEST(CliHardening, NaNIsNoHausdorffError) {
 TEST(CliHardening, CompareInAChainIsBoundedAndTakesTheMeasuringOptions) {
   TempDir dir;
   write_file(dir / "in.aam", bump(12)); // 288 triangles
-  Outcome r = run({"optimize", dir / "in.aam", "-o", dir / "o.aam", "--simplify", "0.5", "--compare", "--samples",
-                   "1000", "--hausdorff-error", "0.002", "--json", dir / "r.json", "-q"},
+  Outcome r = run({"optimize", dir / "in.aam", "-o", dir / "o.aam", "--simplify", "0.5", "--compare",
+                   "--samples", "1000", "--hausdorff-error", "0.002", "--json", dir / "r.json", "-q"},
                   kCoreOnly);
   ASSERT_EQ(r.code, 0) << describe(r);
   const json j = json::parse(read_file(dir / "r.json"));
@@ -152,9 +162,9 @@ TEST(CliHardening, CompareInAChainIsBoundedAndTakesTheMeasuringOptions) {
            dir / "r2.json", "-q"},
           kCoreOnly);
   ASSERT_EQ(r.code, 0) << describe(r);
-  const double quick = json::parse(read_file(dir / "r2.json"))["levels"][0]["output"]["compare"]["distance"]
-                                  ["a_to_b"]["sample_count"]
-                                      .get<double>();
+  const double quick = json::parse(read_file(
+      dir / "r2.json"))["levels"][0]["output"]["compare"]["distance"]["a_to_b"]["sample_count"]
+                           .get<double>();
   EXPECT_GT(quick, 0.75 * 20000);
   EXPECT_LT(quick, 1.25 * 20000);
 }
@@ -165,17 +175,19 @@ TEST(CliHardening, ALevelThatMissesItsTargetSaysWhyAndStrictTargetsFails) {
   // smoothing border, so with the open border locked too no collapse is
   // possible and every level keeps its 288 triangles.
   write_file(dir / "in.aam", bump(12, 0));
-  Outcome r = run({"optimize", dir / "in.aam", "-o", dir / "o.aam", "--simplify", "0.5,0.25", "--simplify-params",
-                   "lock_borders=true", "-q"},
+  Outcome r = run({"optimize", dir / "in.aam", "-o", dir / "o.aam", "--simplify", "0.5,0.25",
+                   "--simplify-params", "lock_borders=true", "-q"},
                   kCoreOnly);
   ASSERT_EQ(r.code, 0) << describe(r);
   ASSERT_EQ(r.err_lines().size(), 2u) << describe(r);
-  EXPECT_NE(r.err.find("warning: lod0: 288 triangles, 100 % above its target of 144: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("warning: lod1: 288 triangles, 300 % above its target of 72: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: lod0: 288 triangles, 100 % above its target of 144: "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("warning: lod1: 288 triangles, 300 % above its target of 72: "), std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("keep_smoothing=false releases them"), std::string::npos) << r.err;
   const json levels = [&] {
-    Outcome j = run({"optimize", dir / "in.aam", "-o", dir / "p.aam", "--simplify", "0.5", "--simplify-params",
-                     "lock_borders=true", "--json", "-", "-q"},
+    Outcome j = run({"optimize", dir / "in.aam", "-o", dir / "p.aam", "--simplify", "0.5",
+                     "--simplify-params", "lock_borders=true", "--json", "-", "-q"},
                     kCoreOnly);
     return json::parse(j.out)["levels"];
   }();
@@ -212,6 +224,52 @@ TEST(CliHardening, TheFacetedRealFilesSimplify) {
   }
 }
 
+TEST(CliHardening, InputsAreReadByTheirContentWhateverTheirExtension) {
+  TempDir dir;
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+  write_file(dir / "quad.obj", obj);
+  write_file(dir / "obj-named.aam", obj);
+  write_file(dir / "aam-named.obj", named_quad("q"));
+  for (const char* name : {"quad.obj", "obj-named.aam"}) {
+    SCOPED_TRACE(name);
+    Outcome r = run({"info", "--json", dir / name});
+    ASSERT_EQ(r.code, 0) << describe(r);
+    const json j = json::parse(r.out);
+    EXPECT_EQ(j["format"], "obj");
+    EXPECT_EQ(j["totals"]["triangle_count"], 2) << "the quad as a fan of two";
+  }
+  Outcome r = run({"info", "--json", dir / "aam-named.obj"});
+  ASSERT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(json::parse(r.out)["format"], "aam");
+  // optimize and validate take them too.
+  r = run({"optimize", dir / "obj-named.aam", "-o", dir / "o.aam", "-q"}, kCoreOnly);
+  EXPECT_EQ(r.code, 0) << describe(r);
+  EXPECT_EQ(aam::read_file(dir / "o.aam").document->triangle_count(), 2u);
+  r = run({"validate", dir / "quad.obj"});
+  EXPECT_EQ(r.code, 0) << describe(r);
+  // A .3ds aamopt cannot read: invalid input (1), so a batch goes on.
+  write_file(dir / "car.3ds", std::string("\x4d\x4d\x10\x00\x00\x00", 6));
+  r = run({"convert", dir / "car.3ds", dir / "car.aam"});
+  EXPECT_EQ(r.code, 1) << describe(r);
+}
+
+TEST(CliHardening, AnInvalidFaceIsAnErrorAtItsPlaceOrWithLenientACountedWarning) {
+  TempDir dir;
+  // Line 5, column 7: the index 9 of a file with 4 vertices.
+  write_file(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 9\nf 1 2 3\nf 1 3 4\n");
+  Outcome r = run({"convert", dir / "bad.obj", dir / "o.aam"});
+  EXPECT_EQ(r.code, 1) << describe(r);
+  ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
+  EXPECT_EQ(r.err_lines()[0].rfind(dir / "bad.obj:5:7: error: ", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.aam"));
+  r = run({"convert", dir / "bad.obj", dir / "o.aam", "--lenient", "-q"});
+  EXPECT_EQ(r.code, 0) << describe(r);
+  EXPECT_NE(r.err.find("warning: --lenient: 1 invalid face dropped; the first: "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("bad.obj:5:7"), std::string::npos) << "where the first one was: " << r.err;
+  EXPECT_EQ(aam::read_file(dir / "o.aam").document->triangle_count(), 2u);
+}
+
 TEST(CliHardening, SigtermLeavesNoTemporaryBehind) {
   // SIGTERM at many moments of a run that writes a few MB: whenever it
   // lands, the directory holds IN and, at most, a complete OUT.
@@ -233,9 +291,12 @@ TEST(CliHardening, SigtermLeavesNoTemporaryBehind) {
     ::waitpid(pid, &status, 0);
     for (const auto& e : fs::directory_iterator(dir.path())) {
       const std::string name = e.path().filename().string();
-      EXPECT_TRUE(name == "in.aam" || name == "o.aam") << "left behind after SIGTERM at " << delay_ms << " ms: " << name;
+      EXPECT_TRUE(name == "in.aam" || name == "o.aam")
+          << "left behind after SIGTERM at " << delay_ms << " ms: " << name;
     }
-    if (fs::exists(out)) EXPECT_TRUE(aam::read_file(out).ok()) << "a complete OUT or none";
+    if (fs::exists(out)) {
+      EXPECT_TRUE(aam::read_file(out).ok()) << "a complete OUT or none";
+    }
     fs::remove(out);
   }
 }

@@ -2,6 +2,8 @@
 // (see aam/filter.h).
 #include <aam/filter.h>
 
+#include "message_text.h"
+
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -91,7 +93,7 @@ std::string check_value(const FilterInfo& info, const ParamSpec& p, const ParamV
     std::string list;
     for (const std::string& c : p.choices)
       list += (list.empty() ? "" : ", ") + c;
-    return who + " must be one of " + list + ", got '" + std::get<std::string>(v) + "'";
+    return who + " must be one of " + list + ", got " + host_detail::quoted(std::get<std::string>(v));
   }
   case ParamType::String:
   case ParamType::FilePath:
@@ -130,7 +132,7 @@ std::string ParamSet::set(const FilterInfo& info, std::string_view name, ParamVa
     std::string list;
     for (const ParamSpec& p : info.params)
       list += (list.empty() ? "" : ", ") + p.name;
-    return info.id + ": no parameter '" + std::string(name) + "'" +
+    return info.id + ": no parameter " + host_detail::quoted(name) +
            (list.empty() ? " (it has none)" : " (it has " + list + ")");
   }
   std::string problem = check_value(info, *spec, value);
@@ -149,14 +151,14 @@ std::string ParamSet::set_text(const FilterInfo& info, std::string_view name, st
   case ParamType::Bool:
     if (text == "true" || text == "1" || text == "yes" || text == "on") return set(info, name, true);
     if (text == "false" || text == "0" || text == "no" || text == "off") return set(info, name, false);
-    return who + " takes true or false, got '" + std::string(text) + "'";
+    return who + " takes true or false, got " + host_detail::quoted(text);
   case ParamType::Int: {
     int64_t v = 0;
     const char* p = text.data();
     if (!text.empty() && *p == '+') ++p;
     auto r = std::from_chars(p, text.data() + text.size(), v);
     if (r.ec != std::errc() || r.ptr != text.data() + text.size())
-      return who + " takes an integer, got '" + std::string(text) + "'";
+      return who + " takes an integer, got " + host_detail::quoted(text);
     return set(info, name, v);
   }
   case ParamType::Float:
@@ -164,7 +166,7 @@ std::string ParamSet::set_text(const FilterInfo& info, std::string_view name, st
     std::string_view t = text;
     if (spec->type == ParamType::Percentage && !t.empty() && t.back() == '%') t.remove_suffix(1);
     double v = 0;
-    if (!parse_double(t, &v)) return who + " takes a number, got '" + std::string(text) + "'";
+    if (!parse_double(t, &v)) return who + " takes a number, got " + host_detail::quoted(text);
     return set(info, name, v);
   }
   case ParamType::Enum:
@@ -176,7 +178,7 @@ std::string ParamSet::set_text(const FilterInfo& info, std::string_view name, st
       unsigned rgb = 0;
       auto r = std::from_chars(text.data() + 1, text.data() + 7, rgb, 16);
       if (r.ec != std::errc() || r.ptr != text.data() + 7)
-        return who + " takes r,g,b or #rrggbb, got '" + std::string(text) + "'";
+        return who + " takes r,g,b or #rrggbb, got " + host_detail::quoted(text);
       c = {((rgb >> 16) & 255) / 255.0f, ((rgb >> 8) & 255) / 255.0f, (rgb & 255) / 255.0f};
       return set(info, name, c);
     }
@@ -187,7 +189,7 @@ std::string ParamSet::set_text(const FilterInfo& info, std::string_view name, st
       std::string_view part = i < 2 ? rest.substr(0, comma) : rest;
       double v = 0;
       if ((i < 2 && comma == std::string_view::npos) || !parse_double(part, &v))
-        return who + " takes r,g,b or #rrggbb, got '" + std::string(text) + "'";
+        return who + " takes r,g,b or #rrggbb, got " + host_detail::quoted(text);
       *parts[i] = static_cast<float>(v);
       if (i < 2) rest.remove_prefix(comma + 1);
     }

@@ -2,6 +2,8 @@
 #include <aam/host/pipeline.h>
 #include <aam/host/plan.h>
 
+#include "message_text.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -28,7 +30,7 @@ std::string_view trim(std::string_view s) {
 }
 
 std::string no_filter_message(std::string_view id, const FilterRegistry& registry) {
-  return "no filter '" + std::string(id) + "' (loaded: " + registry.id_list() + ")";
+  return "no filter " + host_detail::quoted(id) + " (loaded: " + registry.id_list() + ")";
 }
 
 } // namespace
@@ -38,7 +40,7 @@ std::optional<Step> parse_step(std::string_view text, const FilterRegistry& regi
   size_t colon = text.find(':');
   std::string_view id = trim(text.substr(0, colon));
   if (id.empty()) {
-    *error = "expected a filter id before ':', got '" + std::string(text) + "'";
+    *error = "expected a filter id before ':', got " + host_detail::quoted(text);
     return std::nullopt;
   }
   const RegisteredFilter* filter = registry.find(id);
@@ -67,8 +69,8 @@ std::optional<Step> parse_step(std::string_view text, const FilterRegistry& regi
     } else if (!assignments.empty()) {
       assignments.back().second += "," + std::string(piece);
     } else {
-      *error = std::string(id) + ": expected key=value after '" + std::string(id) + ":', got '" +
-               std::string(piece) + "'";
+      *error = std::string(id) + ": expected key=value after '" + std::string(id) + ":', got " +
+               host_detail::quoted(piece);
       return std::nullopt;
     }
     if (comma == std::string_view::npos) break;
@@ -81,7 +83,7 @@ std::optional<Step> parse_step(std::string_view text, const FilterRegistry& regi
       return std::nullopt;
     }
     if (!given.insert(key).second) {
-      *error = std::string(id) + ": " + key + " is given twice";
+      *error = std::string(id) + ": " + host_detail::escaped(key) + " is given twice";
       return std::nullopt;
     }
     if (std::string problem = step.params.set_text(filter->info(), key, trim(value)); !problem.empty()) {
@@ -133,7 +135,7 @@ std::string join_keys(std::initializer_list<const char*> keys) {
 std::string unknown_key(const json& object, std::initializer_list<const char*> keys) {
   for (auto it = object.begin(); it != object.end(); ++it) {
     bool known = std::any_of(keys.begin(), keys.end(), [&](const char* k) { return it.key() == k; });
-    if (!known) return "unknown key '" + it.key() + "' (expected " + join_keys(keys) + ")";
+    if (!known) return "unknown key " + host_detail::quoted(it.key()) + " (expected " + join_keys(keys) + ")";
   }
   return {};
 }
@@ -342,11 +344,15 @@ std::optional<Pipeline> parse_pipeline(std::string_view json_text, const FilterR
     // error without a position; the library quotes the literal, so find it.
     std::string what = e.what();
     const size_t open = what.find('\''), close = what.rfind('\'');
-    const std::string literal = open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : "";
+    const std::string literal =
+        open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : "";
     const size_t at = literal.empty() ? std::string_view::npos : json_text.find(literal);
-    if (at != std::string_view::npos) position_of(json_text, at, &error->line, &error->column);
-    else error->line = error->column = 0;
-    error->message = literal.empty() ? "not valid JSON" : "the number " + literal + " is out of range (beyond a double)";
+    if (at != std::string_view::npos)
+      position_of(json_text, at, &error->line, &error->column);
+    else
+      error->line = error->column = 0;
+    error->message =
+        literal.empty() ? "not valid JSON" : "the number " + literal + " is out of range (beyond a double)";
     return std::nullopt;
   }
   auto fail = [&](std::string message) {
@@ -354,7 +360,8 @@ std::optional<Pipeline> parse_pipeline(std::string_view json_text, const FilterR
     error->message = std::move(message);
     return std::nullopt;
   };
-  if (!duplicate.empty()) return fail("key '" + duplicate + "' appears twice in one object");
+  if (!duplicate.empty())
+    return fail("key " + host_detail::quoted(duplicate) + " appears twice in one object");
   if (!root.is_object()) return fail(std::string("expected a JSON object, got ") + root.type_name());
   if (std::string u = unknown_key(root, {"schema", "description", "steps", "lod", "output"}); !u.empty())
     return fail(u);

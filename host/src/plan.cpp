@@ -29,7 +29,9 @@ PlanResult run_plan(Document doc, const Plan& plan, RunObserver* observer) {
   result.status = run.status;
   if (!result.status.ok()) return result;
   if (!plan.lod) {
-    result.outputs.push_back(PlanOutput{std::move(doc), {}, 0, 0, 0});
+    PlanOutput out;
+    out.doc = std::move(doc);
+    result.outputs.push_back(std::move(out));
     return result;
   }
   const LodChain& chain = *plan.lod;

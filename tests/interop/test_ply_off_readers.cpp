@@ -67,14 +67,18 @@ struct Result {
   MeshReadStats stats;
 };
 
-Result ply(const std::string& bytes, const std::string& name = "t.ply") {
+Result ply(const std::string& bytes, const std::string& name = "t.ply", bool lenient = false) {
   Result r;
-  r.status = read_ply(bytes, name, "mesh", &r.doc, &r.stats);
+  MeshReadOptions options;
+  options.lenient = lenient;
+  r.status = read_ply(bytes, name, "mesh", &r.doc, &r.stats, options);
   return r;
 }
-Result off(const std::string& bytes, const std::string& name = "t.off") {
+Result off(const std::string& bytes, const std::string& name = "t.off", bool lenient = false) {
   Result r;
-  r.status = read_off(bytes, name, "mesh", &r.doc, &r.stats);
+  MeshReadOptions options;
+  options.lenient = lenient;
+  r.status = read_off(bytes, name, "mesh", &r.doc, &r.stats, options);
   return r;
 }
 
@@ -259,7 +263,8 @@ TEST(PlyReader, AsciiHouseGivesTheHandCountedDocument) {
   for (const Triangle& t : o.groups[0].triangles)
     EXPECT_EQ(t.smoothing, 0u);
   EXPECT_EQ(r.stats.faces, 3u);
-  EXPECT_EQ(r.stats.short_faces, 0u);
+  EXPECT_EQ(r.stats.invalid_faces, 0u);
+  EXPECT_EQ(r.stats.first_invalid, "");
   EXPECT_EQ(r.stats.degenerate_triangles, 0u);
 }
 
@@ -406,16 +411,46 @@ TEST(PlyReader, OnlyOneTextureCoordinateIsNoUvLayer) {
   EXPECT_DOC(r.doc, expected(kHouse, kHouseTriangles));
 }
 
-TEST(PlyReader, ShortFacesAreSkippedAndDegenerateTrianglesDropped) {
-  // Face 1 has 2 corners, face 2 none: skipped. Face 3 (0,2,2,3) fans into
-  // (0,2,2), dropped, and (0,2,3); face 4 (1,1,2) is dropped whole.
-  Result r = ply(make_ply(
-      {vertex_element(kHouse), face_element({{0, 1, 2}, {0, 1}, {}, {0, 2, 2, 3}, {1, 1, 2}})}, Enc::Ascii));
+TEST(PlyReader, ShortFacesAreInvalidAndDegenerateTrianglesDropped) {
+  // Face 1 has 2 corners, face 2 none: invalid, an error; lenient, dropped
+  // and counted. Face 3 (0,2,2,3) fans into (0,2,2), dropped, and (0,2,3);
+  // face 4 (1,1,2) is dropped whole (degenerate, not invalid).
+  // Lines: 10 of header, 6 vertices, then face 0 on line 17.
+  const std::string bytes = make_ply(
+      {vertex_element(kHouse), face_element({{0, 1, 2}, {0, 1}, {}, {0, 2, 2, 3}, {1, 1, 2}})}, Enc::Ascii);
+  const std::string first =
+      "t.ply:18:1: expected 3 or more entries in 'vertex_indices' of face 1 (a face has "
+      "at least 3 corners), found '2'";
+  EXPECT_EQ(ply(bytes).status.message, first);
+  Result r = ply(bytes, "t.ply", true);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   EXPECT_DOC(r.doc, expected(kHouse, {tri(0, 1, 2), tri(0, 2, 3)}));
   EXPECT_EQ(r.stats.faces, 5u);
-  EXPECT_EQ(r.stats.short_faces, 2u);
+  EXPECT_EQ(r.stats.invalid_faces, 2u);
+  EXPECT_EQ(r.stats.first_invalid, first);
   EXPECT_EQ(r.stats.degenerate_triangles, 2u);
+}
+
+TEST(PlyReader, LenientDropsFacesWithIndicesOutOfRange) {
+  // Face 1 names vertex 9 of 6, face 3 vertex -1: both dropped whole (the
+  // corners before the bad one too), the others kept.
+  for (Enc enc : kEncodings) {
+    SCOPED_TRACE(enc_name(enc));
+    const std::string bytes = make_ply(
+        {vertex_element(kHouse), face_element({{0, 1, 2}, {0, 1, 9, 3}, {3, 2, 4}, {0, -1, 2}})}, enc);
+    const Status strict = ply(bytes).status;
+    EXPECT_FALSE(strict.ok());
+    Result r = ply(bytes, "t.ply", true);
+    ASSERT_TRUE(r.status.ok()) << r.status.message;
+    EXPECT_DOC(r.doc, expected(kHouse, {tri(0, 1, 2), tri(3, 2, 4)}));
+    EXPECT_EQ(r.stats.faces, 4u);
+    EXPECT_EQ(r.stats.invalid_faces, 2u);
+    EXPECT_EQ(r.stats.first_invalid, strict.message); // what the error would have been
+    if (enc == Enc::Ascii) {
+      EXPECT_EQ(r.stats.first_invalid,
+                "t.ply:18:7: expected a vertex index in 0..5 for corner 2 of face 1, found '9'");
+    }
+  }
 }
 
 // ---- PLY: triangle strips -------------------------------------------------------------
@@ -477,6 +512,26 @@ TEST(PlyReader, TristripsWithUnsignedEntriesEndStripsAtTheLargestValue) {
     Result r = ply(make_ply({vertex_element(zigzag()), strips}, enc));
     ASSERT_TRUE(r.status.ok()) << r.status.message;
     EXPECT_DOC(r.doc, expected(zigzag(), {tri(0, 1, 2), tri(2, 1, 3), tri(4, 5, 6)}));
+  }
+}
+
+TEST(PlyReader, LenientEndsAStripAtAnEntryOutOfRange) {
+  // 0 1 2 3 9 4 5 6: entry 4 (9) is no vertex. Strict: an error. Lenient:
+  // the strip ends there like at -1, counted as one invalid face; the
+  // triangles before it stay and 4 5 6 starts a new strip.
+  Elem strips{"tristrips", {{"int", "vertex_indices", "int"}}, {{{0, 1, 2, 3, 9, 4, 5, 6}}}};
+  for (Enc enc : kEncodings) {
+    SCOPED_TRACE(enc_name(enc));
+    const std::string bytes = make_ply({vertex_element(zigzag()), strips}, enc);
+    const Status strict = ply(bytes).status;
+    EXPECT_NE(strict.message.find("expected a vertex index in 0..7 for entry 4 of tristrips list 0 (or -1)"),
+              std::string::npos)
+        << strict.message;
+    Result r = ply(bytes, "t.ply", true);
+    ASSERT_TRUE(r.status.ok()) << r.status.message;
+    EXPECT_DOC(r.doc, expected(zigzag(), {tri(0, 1, 2), tri(2, 1, 3), tri(4, 5, 6)}));
+    EXPECT_EQ(r.stats.invalid_faces, 1u);
+    EXPECT_EQ(r.stats.first_invalid, strict.message);
   }
 }
 
@@ -594,11 +649,13 @@ TEST(PlyReaderErrors, NoFacesNamesTheElementsFound) {
           .status.message,
       "scan.ply: no faces: elements are 'vertex' (3), 'range_grid' (5); faces are read from 'face' or "
       "'tristrips'");
-  // A face element whose faces give no triangle.
+  // A face element whose faces give no triangle (lenient: the short face
+  // is dropped, not an error).
   EXPECT_EQ(
-      ply(make_ply({vertex_element(kHouse), face_element({{0, 1}, {2, 2, 3}})}, Enc::Ascii)).status.message,
+      ply(make_ply({vertex_element(kHouse), face_element({{0, 1}, {2, 2, 3}})}, Enc::Ascii), "t.ply", true)
+          .status.message,
       "t.ply: no faces: elements are 'vertex' (6), 'face' (2); faces are read from 'face' or 'tristrips' "
-      "(1 faces with fewer than 3 corners skipped, 1 triangles with a repeated vertex dropped)");
+      "(1 invalid faces dropped, 1 triangles with a repeated vertex dropped)");
   EXPECT_EQ(ply("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n")
                 .status.message,
             "t.ply: no vertices: elements are 'face' (0); vertices are read from 'vertex'");
@@ -868,13 +925,37 @@ TEST(OffReader, NormalsColorsAndTextureCoordinates) {
             "end of line");
 }
 
-TEST(OffReader, ShortFacesAreSkippedAndDegenerateTrianglesDropped) {
-  Result r = off("OFF\n4 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 1\n0\n4 0 2 2 3\n3 0 1 2\n");
+TEST(OffReader, ShortFacesAreInvalidAndDegenerateTrianglesDropped) {
+  const std::string bytes = "OFF\n4 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 1\n0\n4 0 2 2 3\n3 0 1 2\n";
+  const std::string first =
+      "t.off:7:1: expected 3 or more corners for face 0 (a face has at least 3), found '2'";
+  EXPECT_EQ(off(bytes).status.message, first);
+  Result r = off(bytes, "t.off", true);
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   EXPECT_DOC(r.doc, expected({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {tri(0, 2, 3), tri(0, 1, 2)}));
   EXPECT_EQ(r.stats.faces, 4u);
-  EXPECT_EQ(r.stats.short_faces, 2u);
+  EXPECT_EQ(r.stats.invalid_faces, 2u);
+  EXPECT_EQ(r.stats.first_invalid, first);
   EXPECT_EQ(r.stats.degenerate_triangles, 1u);
+}
+
+TEST(OffReader, LenientDropsFacesWithIndicesOutOfRange) {
+  // Face 0 names vertex 4 of 4 (its later corner 7 is not judged again),
+  // face 2 vertex -1.
+  const std::string bytes = "OFF\n4 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 4 7\n3 0 1 2\n3 -1 0 1\n4 0 1 2 3\n";
+  const std::string first = "t.off:7:5: expected a vertex index in 0..3 for corner 1 of face 0, found '4'";
+  EXPECT_EQ(off(bytes).status.message, first);
+  Result r = off(bytes, "t.off", true);
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  EXPECT_DOC(r.doc, expected({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                             {tri(0, 1, 2), tri(0, 1, 2), tri(0, 2, 3)}));
+  EXPECT_EQ(r.stats.faces, 4u);
+  EXPECT_EQ(r.stats.invalid_faces, 2u);
+  EXPECT_EQ(r.stats.first_invalid, first);
+  // Lenient mode is about faces only: a corner that is no integer is still
+  // an error.
+  EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 x 2\n", "t.off", true).status.message,
+            "t.off:6:5: expected a vertex index for corner 1 of face 0 (an integer), found 'x'");
 }
 
 TEST(OffReaderErrors, UnsupportedVariantsAreRefusedClearly) {
@@ -925,6 +1006,9 @@ TEST(OffReaderErrors, CountsBeyondTheBytesAreRefusedBeforeAllocating) {
 TEST(OffReaderErrors, BadValuesAndTruncationNameTheirLocation) {
   EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n").status.message,
             "t.off:4:3: expected a finite number for the y coordinate of vertex 1, found 'nan'");
+  // MSVC's NaN: a `#` right after a number is no comment (it was read as -1).
+  EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 -1.#IND 0\n0 1 0\n3 0 1 2\n").status.message,
+            "t.off:4:3: expected the y coordinate of vertex 1 (a number), found '-1.#IND'");
   EXPECT_EQ(off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n").status.message,
             "t.off:6:7: expected a vertex index in 0..2 for corner 2 of face 0, found '3'");
   // Truncated: the z the file ends before, a face shorter than its count.

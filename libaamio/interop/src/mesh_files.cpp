@@ -11,19 +11,17 @@
 #include <aam/mesh_files.h>
 #include <aam/openmesh.h>
 
+#include "obj_reader.h"
 #include "obj_writer.h"
 #include "off_reader.h"
 #include "ply_reader.h"
+#include "stl_reader.h"
 
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
-#include <cstring>
-#include <fcntl.h>
+#include <filesystem>
 #include <sstream>
-#include <unistd.h>
 
 namespace aam {
 
@@ -62,63 +60,34 @@ void silence_openmesh() {
   omerr().disable();
 }
 
-Status read_mesh_file(const std::string& path, Format format, const std::string& object_name, Document* doc) {
-  if (format == Format::Ply || format == Format::Off) {
-    std::string why;
-    std::optional<std::string> bytes = read_bytes(path, &why);
-    if (!bytes) return Status::io(path + ": cannot read the file: " + why);
-    return format == Format::Ply ? interop::read_ply(*bytes, path, object_name, doc)
-                                 : interop::read_off(*bytes, path, object_name, doc);
+Status read_mesh_file(const std::string& path, Format format, const std::string& object_name, Document* doc,
+                      const MeshReadOptions& options, MeshReadStats* stats) {
+  if (format == Format::Aam) return Status::unsupported(path + ": AAM is read by aam::read_file, not here");
+  std::string why;
+  std::optional<std::string> bytes = read_bytes(path, &why);
+  if (!bytes) return Status::io(path + ": cannot read the file: " + why);
+  switch (format) {
+  case Format::Ply: return interop::read_ply(*bytes, path, object_name, doc, stats, options);
+  case Format::Off: return interop::read_off(*bytes, path, object_name, doc, stats, options);
+  case Format::Stl: return interop::read_stl(*bytes, path, object_name, doc, stats, options);
+  case Format::Obj: {
+    // Material libraries are named relative to the OBJ, with the spelling of
+    // the machine that wrote it (Windows: any case, backslashes), which is
+    // what find_texture matches; read_bytes refuses what is not a file.
+    const std::string directory = std::filesystem::path(path).parent_path().string();
+    auto load = [&](const std::string& name, std::string* shown, std::string* error) {
+      // What find_texture does not find (it only finds regular files) is
+      // read as written, so that the error says what is there: nothing, a
+      // FIFO, a directory.
+      const std::optional<std::string> found = find_texture(directory, name);
+      *shown = found ? *found : (std::filesystem::path(directory) / name).string();
+      return read_bytes(*shown, error);
+    };
+    return interop::read_obj(*bytes, path, object_name, doc, stats, options, load);
   }
-  // OpenMesh says only "false": find out first whether the file is readable
-  // and a regular file (non-blocking, so a FIFO does not hang the open), so
-  // that a missing file is an I/O failure, not an invalid mesh, and a device
-  // or a directory never reaches a reader.
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) return Status::io(path + ": cannot read the file: " + std::strerror(errno));
-  const Status regular = check_regular_input(path, fd);
-  ::close(fd);
-  if (!regular.ok()) return regular;
-
-  Mesh mesh;
-  mesh.request_vertex_texcoords2D();
-  OpenMesh::IO::Options options = OpenMesh::IO::Options::FaceTexCoord | OpenMesh::IO::Options::VertexTexCoord;
-  if (!OpenMesh::IO::read_mesh(mesh, path, options))
-    return Status::invalid(path + ": not a valid " + format_name(format) +
-                           " file (OpenMesh's reader rejected it)");
-  if (mesh.n_faces() == 0)
-    return Status::invalid(path + ": no faces (an empty file, or not " + std::string(format_name(format)) +
-                           ")");
-
-  // note: readers report in `options` what the file had, except the STL
-  // reader, which leaves the request as it was: trust OBJ for corner UVs.
-  const bool corner_uv = format == Format::Obj && options.face_has_texcoord();
-  mesh.release_vertex_texcoords2D();
-  // The mesh type always has halfedge texcoords; without any in the file they
-  // hold nothing meaningful (uninitialized, for some readers), so drop them
-  // and the document gets no UV layer.
-  if (!corner_uv) mesh.release_halfedge_texcoords2D();
-  *doc = document_from_openmesh(mesh, object_name);
-  // note: OBJ, PLY, OFF and STL carry no 3ds Max smoothing groups (OpenMesh
-  // ignores OBJ's `s`), so every mask is 0, which with SmGEnabled would mean
-  // "every face flat" to normals and "every edge a hard edge" to simplify.
-  // Without SmGEnabled the masks are not significant (AAM.md) and normals
-  // use the crease angle instead.
-  doc->smoothing_groups_enabled = false;
-  // OpenMesh's readers accept "nan" and "inf"; AAM does not.
-  for (const Object& o : doc->objects) {
-    for (size_t i = 0; i < o.positions.size(); ++i) {
-      const Vec3& p = o.positions[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        return Status::invalid(path + ": vertex " + std::to_string(i + 1) +
-                               " has a coordinate that is not a finite number");
-    }
-    for (size_t i = 0; i < o.tex_coords.size(); ++i)
-      if (!std::isfinite(o.tex_coords[i].x) || !std::isfinite(o.tex_coords[i].y))
-        return Status::invalid(path + ": a texture coordinate is not a finite number (vt " +
-                               std::to_string(i + 1) + " after merging)");
+  case Format::Aam: break;
   }
-  return Status::success();
+  return Status::unsupported(path + ": not a mesh format read here");
 }
 
 Status write_mesh_file(const Document& doc, const std::string& path, Format format,

@@ -1,6 +1,8 @@
-// What the PLY and OFF readers share: scanning text by pointer (white
-// space, tokens, numbers), turning a byte offset into "FILE:LINE:COL: "
-// when a message needs it, describing what was found, and collecting the
+// What the mesh readers (PLY, OFF, OBJ, STL) share: scanning text by
+// pointer (white space, comments, line continuations, tokens, numbers),
+// turning a byte offset into "FILE:LINE:COL: " when a message needs it,
+// describing what was found, the rule for invalid faces (an error, or in
+// lenient mode dropped and counted), capped warnings, and collecting the
 // mesh (positions, per-vertex UVs, fan-triangulated faces) into the Document
 // that document_from_openmesh gives for the same file.
 //
@@ -9,6 +11,8 @@
 
 #include <aam/diagnostics.h>
 #include <aam/document.h>
+#include <aam/hash.h>
+#include <aam/mesh_files.h>
 
 #include <algorithm>
 #include <charconv>
@@ -21,21 +25,14 @@
 #include <string>
 #include <string_view>
 #include <system_error>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 namespace aam::interop {
 
-/// What a reader skipped or ignored while reading a file that it accepted,
-/// for callers that want to say so (the readers themselves never print).
-struct MeshReadStats {
-  size_t faces = 0;                ///< face records read (PLY `face`, OFF faces), skipped ones included
-  size_t strips = 0;               ///< PLY `tristrips` lists read
-  size_t short_faces = 0;          ///< faces with fewer than 3 corners: skipped
-  size_t degenerate_triangles = 0; ///< triangles with a repeated vertex (fans and strips): dropped
-  size_t trailing_bytes = 0;       ///< binary PLY: bytes after the last element, ignored
-};
+// The readers report through the public types (aam/mesh_files.h).
+using aam::MeshReadOptions;
+using aam::MeshReadStats;
 
 namespace detail {
 
@@ -130,15 +127,25 @@ inline const char* parse_int(const char* p, const char* end, int64_t* out) {
   return ec == std::errc() ? q : nullptr;
 }
 
+/// True when `p` starts a line continuation: a backslash that ends its line
+/// (OBJ), which joins the next line to this one.
+inline bool is_continuation(const char* p, const char* end) {
+  return p < end && *p == '\\' && (p + 1 == end || is_line_end(p[1]));
+}
+
 /// A position in text held in memory. Only a pointer moves; positions for
 /// messages are computed from the offset when one is needed.
 class TextCursor {
 public:
-  /// `hash_comments`: `#` starts a comment that runs to the end of the line
-  /// and counts as white space (OFF).
-  TextCursor(std::string_view bytes, size_t start, bool hash_comments)
+  /// `hash_comments`: `#` at the start of a token starts a comment that runs
+  /// to the end of the line and counts as white space (OFF, OBJ). A `#`
+  /// right after a number is not a comment but part of the token, so that
+  /// MSVC's `-1.#IND` is refused rather than read as -1.
+  /// `continuations`: a backslash ending a line joins the next line to it,
+  /// so it counts as a blank between tokens (OBJ).
+  TextCursor(std::string_view bytes, size_t start, bool hash_comments, bool continuations = false)
       : begin_(bytes.data()), p_(bytes.data() + start), end_(bytes.data() + bytes.size()),
-        hash_comments_(hash_comments) {}
+        hash_comments_(hash_comments), continuations_(continuations) {}
 
   const char* pos() const { return p_; }
   const char* end() const { return end_; }
@@ -156,15 +163,24 @@ public:
       } else if (hash_comments_ && *p_ == '#') {
         while (p_ < end_ && !is_line_end(*p_))
           ++p_;
+      } else if (continuations_ && is_continuation(p_, end_)) {
+        ++p_;
       } else {
         break;
       }
     }
   }
-  /// Skips blanks and a comment on the current line; stops at its end.
+  /// Skips blanks (and line continuations) and a comment on the current
+  /// line; stops at its end.
   void skip_blanks() {
-    while (p_ < end_ && is_blank(*p_))
-      ++p_;
+    for (;;) {
+      while (p_ < end_ && is_blank(*p_))
+        ++p_;
+      if (!continuations_ || !is_continuation(p_, end_)) break;
+      ++p_; // the backslash, then the line end it escapes
+      if (p_ < end_ && *p_ == '\r') ++p_;
+      if (p_ < end_ && *p_ == '\n') ++p_;
+    }
     if (hash_comments_ && p_ < end_ && *p_ == '#')
       while (p_ < end_ && !is_line_end(*p_))
         ++p_;
@@ -174,17 +190,32 @@ public:
     skip_blanks();
     return p_ >= end_ || is_line_end(*p_);
   }
-  /// Moves past the end of the current line (whatever is left on it).
+  /// Moves past the end of the current line (whatever is left on it; with
+  /// continuations, the lines it continues on too).
   void skip_line() {
-    while (p_ < end_ && !is_line_end(*p_))
-      ++p_;
+    for (;;) {
+      while (p_ < end_ && !is_line_end(*p_))
+        ++p_;
+      const bool continued = continuations_ && p_ > begin_ && p_[-1] == '\\';
+      if (p_ < end_ && *p_ == '\r') ++p_;
+      if (p_ < end_ && *p_ == '\n') ++p_;
+      if (!continued || p_ >= end_) break;
+    }
+  }
+  /// Moves past one line end (LF, CR LF or a lone CR), if the cursor is on one.
+  void take_line_end() {
     if (p_ < end_ && *p_ == '\r') ++p_;
     if (p_ < end_ && *p_ == '\n') ++p_;
+  }
+  /// True when a token ends at `q`: white space, the end, or a line
+  /// continuation.
+  bool token_ends_at(const char* q) const {
+    return q >= end_ || is_space(*q) || (continuations_ && is_continuation(q, end_));
   }
   /// The run of non-space bytes at the cursor (not consumed).
   std::string_view token() const {
     const char* q = p_;
-    while (q < end_ && !is_space(*q))
+    while (!token_ends_at(q))
       ++q;
     return {p_, static_cast<size_t>(q - p_)};
   }
@@ -195,14 +226,14 @@ public:
   /// success the cursor is after it; otherwise it stays on the token.
   bool take_float(float* out) {
     const char* q = parse_float(p_, end_, out);
-    if (!q || (q < end_ && !is_space(*q) && !(hash_comments_ && *q == '#'))) return false;
+    if (!q || !token_ends_at(q)) return false;
     p_ = q;
     return true;
   }
   /// After skip_space(): an integer ending at white space (or the end).
   bool take_int(int64_t* out) {
     const char* q = parse_int(p_, end_, out);
-    if (!q || (q < end_ && !is_space(*q) && !(hash_comments_ && *q == '#'))) return false;
+    if (!q || !token_ends_at(q)) return false;
     p_ = q;
     return true;
   }
@@ -212,6 +243,7 @@ private:
   const char* p_;
   const char* end_;
   bool hash_comments_;
+  bool continuations_;
 };
 
 /// "a vertex index in 0..7 for corner 2 of face 3" (or a note that there
@@ -233,13 +265,67 @@ inline std::string count_expectation(const std::string& what, uint64_t most, con
 constexpr uint64_t kMaxVertices = UINT32_MAX;
 constexpr const char* kMaxVerticesText = "at most 4294967295 vertices (AAM indices are 32-bit)";
 
-/// " (2 faces with fewer than 3 corners skipped, 1 triangles with a repeated
-/// vertex dropped)" for a "no faces" message, or "" when nothing was.
+/// " (2 invalid faces dropped, 1 triangles with a repeated vertex dropped)"
+/// for a "no faces" message, or "" when nothing was.
 inline std::string skipped_note(const MeshReadStats& stats) {
-  if (!stats.short_faces && !stats.degenerate_triangles) return "";
-  return " (" + std::to_string(stats.short_faces) + " faces with fewer than 3 corners skipped, " +
-         std::to_string(stats.degenerate_triangles) + " triangles with a repeated vertex dropped)";
+  std::string parts;
+  auto add = [&](size_t n, const char* what) {
+    if (n == 0) return;
+    if (!parts.empty()) parts += ", ";
+    parts += std::to_string(n) + " " + what;
+  };
+  add(stats.invalid_faces, "invalid faces dropped");
+  add(stats.degenerate_triangles, "triangles with a repeated vertex dropped");
+  add(stats.lines, "'l' lines skipped");
+  add(stats.points, "'p' points skipped");
+  return parts.empty() ? "" : " (" + parts + ")";
 }
+
+/// The rule for a face a reader cannot use (MeshReadOptions::lenient): an
+/// error, or in lenient mode dropped and counted, the first one's message
+/// kept. `message` is a callable giving the finished message, built only
+/// when it is thrown or is the first.
+class FaceRule {
+public:
+  FaceRule(const MeshReadOptions& options, MeshReadStats& stats) : lenient_(options.lenient), stats_(stats) {}
+
+  bool lenient() const { return lenient_; }
+
+  /// Throws the message (strict) or counts the face (lenient), which the
+  /// caller then drops.
+  template <class Message> void invalid(const Message& message) {
+    if (!lenient_) throw ReadFailure{Status::Code::InvalidInput, message()};
+    if (stats_.invalid_faces++ == 0) stats_.first_invalid = message();
+  }
+
+private:
+  bool lenient_;
+  MeshReadStats& stats_;
+};
+
+/// Adds a warning to `stats`, at most MeshReadStats::kMaxWarnings of them;
+/// the ones beyond are counted in a last line. `message` is a callable
+/// giving it, built only when it is kept (positions cost a scan).
+class Warnings {
+public:
+  explicit Warnings(MeshReadStats& stats) : stats_(stats) {}
+
+  template <class Message> void add(const Message& message) {
+    if (stats_.warnings.size() < MeshReadStats::kMaxWarnings)
+      stats_.warnings.push_back(message());
+    else
+      ++more_;
+  }
+  /// Appends the "... more" line; call once, at the end.
+  void finish() {
+    if (more_) stats_.warnings.push_back("... and " + std::to_string(more_) + " more warnings");
+    more_ = 0;
+  }
+
+private:
+  MeshReadStats& stats_;
+  size_t more_ = 0;
+};
 
 /// Numbers read from text for a reader, with its messages: "FILE:LINE:COL:
 /// expected X, found Y", Y being the token at the value that failed.
@@ -247,14 +333,18 @@ inline std::string skipped_note(const MeshReadStats& stats) {
 /// ("the x coordinate of vertex 7"), built only when a message needs it.
 class TextNumbers {
 public:
-  TextNumbers(std::string_view bytes, size_t start, bool hash_comments, const std::string& file)
-      : c_(bytes, start, hash_comments), file_(file) {}
+  /// `same_line`: values must be on the current line (OBJ statements);
+  /// otherwise any white space, line ends included, separates them.
+  TextNumbers(std::string_view bytes, size_t start, bool hash_comments, const std::string& file,
+              bool continuations = false, bool same_line = false)
+      : c_(bytes, start, hash_comments, continuations), file_(file), same_line_(same_line) {}
 
   TextCursor& cursor() { return c_; }
+  const std::string& file() const { return file_; }
 
   /// The next number (white space and comments before it skipped).
   template <class What> float real(const What& what) {
-    c_.skip_space();
+    skip();
     value_ = c_.pos();
     float f;
     if (!c_.take_float(&f)) fail_value(what() + " (a number)");
@@ -267,7 +357,7 @@ public:
     return f;
   }
   template <class What> int64_t integer(const What& what) {
-    c_.skip_space();
+    skip();
     value_ = c_.pos();
     int64_t i;
     if (!c_.take_int(&i)) fail_value(what() + " (an integer)");
@@ -285,21 +375,31 @@ public:
                  " entries in its " + std::to_string(c_.remaining()) + " bytes)");
     return static_cast<uint64_t>(n);
   }
-  /// A vertex index for `what()` ("corner 2 of face 3"), below `vertex_count`.
-  template <class What> uint32_t index(uint64_t vertex_count, const What& what) {
+  /// A vertex index for `what()` ("corner 2 of face 3"): below
+  /// `vertex_count`, or else an invalid face for `rule` (which throws, or
+  /// counts it and returns false).
+  template <class What> bool index(uint64_t vertex_count, FaceRule& rule, const What& what, uint32_t* out) {
     const int64_t v = integer([&] { return "a vertex index for " + what(); });
-    if (v < 0 || static_cast<uint64_t>(v) >= vertex_count)
-      fail_value(index_expectation(vertex_count, what()));
-    return static_cast<uint32_t>(v);
+    if (v < 0 || static_cast<uint64_t>(v) >= vertex_count) {
+      rule.invalid([&] { return message_value(index_expectation(vertex_count, what())); });
+      return false;
+    }
+    *out = static_cast<uint32_t>(v);
+    return true;
   }
 
+  /// "FILE:LINE:COL: expected X, found Y" at the start of the last value read.
+  std::string message_value(const std::string& expected) const { return message_at(value_, expected); }
+  /// The same at `p`, naming what is there.
+  std::string message_at(const char* p, const std::string& expected) const {
+    return text_position(file_, c_.bytes(), c_.offset_of(p)) + "expected " + expected + ", found " +
+           describe_at(p, c_.end());
+  }
   /// An error at the start of the last value read.
   [[noreturn]] void fail_value(const std::string& expected) const { fail_at(value_, expected); }
   /// An error at `p`, naming what is there.
   [[noreturn]] void fail_at(const char* p, const std::string& expected) const {
-    throw ReadFailure{Status::Code::InvalidInput, text_position(file_, c_.bytes(), c_.offset_of(p)) +
-                                                      "expected " + expected + ", found " +
-                                                      describe_at(p, c_.end())};
+    throw ReadFailure{Status::Code::InvalidInput, message_at(p, expected)};
   }
   /// Refuses anything but white space (and comments) from here to the end.
   void expect_end(const std::string& expected) {
@@ -308,8 +408,16 @@ public:
   }
 
 private:
+  void skip() {
+    if (same_line_)
+      c_.skip_blanks();
+    else
+      c_.skip_space();
+  }
+
   TextCursor c_;
   const std::string& file_;
+  bool same_line_;
   const char* value_ = nullptr;
 };
 
@@ -321,6 +429,80 @@ inline uint64_t uv_bits(const Vec2& uv) {
   std::memcpy(&y, &uv.y, 4);
   return (static_cast<uint64_t>(x) << 32) | y;
 }
+
+/// Numbers for distinct keys in order of first sight (texture vertices by
+/// UV bits, STL vertices by position bits): an open-addressing hash table
+/// of keys to 32-bit values, flat so that millions of keys cost no node
+/// allocations. `Key` has ==, `Hash` gives a well-mixed 64-bit hash.
+template <class Key, class Hash> class FlatIndex {
+public:
+  /// Room for `n` keys without growing.
+  void reserve(size_t n) {
+    if (n * 2 > slots_.size()) rehash(n * 2);
+  }
+  /// The value of `key`, adding it with `value` when absent; `*added` says
+  /// which.
+  uint32_t find_or_add(const Key& key, uint32_t value, bool* added) {
+    if ((size_ + 1) * 2 > slots_.size()) rehash(std::max<size_t>(16, slots_.size() * 2));
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = static_cast<size_t>(Hash()(key)) & mask;; i = (i + 1) & mask) {
+      Slot& slot = slots_[i];
+      if (slot.value == kEmpty) {
+        slot.key = key;
+        slot.value = value;
+        ++size_;
+        *added = true;
+        return value;
+      }
+      if (slot.key == key) {
+        *added = false;
+        return slot.value;
+      }
+    }
+  }
+  /// Hints that `key` is looked up soon (the slot it hashes to is fetched).
+  void prefetch(const Key& key) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[static_cast<size_t>(Hash()(key)) & (slots_.size() - 1)]);
+  }
+  void clear() {
+    for (Slot& slot : slots_)
+      slot.value = kEmpty;
+    size_ = 0;
+  }
+
+private:
+  static constexpr uint32_t kEmpty = UINT32_MAX; // values are indices below it
+  // Key and value side by side: a lookup touches one cache line.
+  struct Slot {
+    Key key{};
+    uint32_t value = kEmpty;
+  };
+
+  void rehash(size_t at_least) {
+    size_t n = 16;
+    while (n < at_least)
+      n *= 2;
+    std::vector<Slot> old(n);
+    old.swap(slots_);
+    for (const Slot& s : old) {
+      if (s.value == kEmpty) continue;
+      for (size_t j = static_cast<size_t>(Hash()(s.key)) & (n - 1);; j = (j + 1) & (n - 1))
+        if (slots_[j].value == kEmpty) {
+          slots_[j] = s;
+          break;
+        }
+    }
+  }
+
+  std::vector<Slot> slots_;
+  size_t size_ = 0;
+};
+
+struct Bits64Hash {
+  uint64_t operator()(uint64_t k) const { return mix64(k); }
+};
+/// Texture vertices by the bits of their UV.
+using UvIndex = FlatIndex<uint64_t, Bits64Hash>;
 
 /// The mesh a reader collects, in file order.
 struct MeshData {
@@ -348,27 +530,13 @@ struct MeshData {
     t.v = {a, b, c};
     triangles.push_back(t);
   }
-};
 
-/// Splits a polygon into the fan (v0, v1, v2), (v0, v2, v3), ... as its
-/// corners arrive, which is what OpenMesh's TriMesh add_face does with a
-/// polygon, so that no corner list has to be stored.
-class Fan {
-public:
-  void start() { corners_ = 0; }
-  void add(uint32_t v, MeshData& mesh, MeshReadStats& stats) {
-    if (corners_ == 0) {
-      first_ = v;
-    } else if (corners_ >= 2) {
-      mesh.add_triangle(first_, previous_, v, stats);
-    }
-    previous_ = v;
-    ++corners_;
+  /// Adds the polygon `corners` (3 or more) as the fan (c0,c1,c2), (c0,c2,c3),
+  /// ..., which is what OpenMesh's TriMesh add_face does with a polygon.
+  void add_fan(const std::vector<uint32_t>& corners, MeshReadStats& stats) {
+    for (size_t k = 2; k < corners.size(); ++k)
+      add_triangle(corners[0], corners[k - 1], corners[k], stats);
   }
-
-private:
-  uint64_t corners_ = 0;
-  uint32_t first_ = 0, previous_ = 0;
 };
 
 /// The document document_from_openmesh gives for the mesh OpenMesh would
@@ -393,17 +561,17 @@ inline Document make_document(MeshData&& mesh, const std::string& object_name) {
     tex.reserve(mesh.triangles.size());
     constexpr uint32_t kNone = UINT32_MAX;
     std::vector<uint32_t> tv_of_vertex(mesh.positions.size(), kNone);
-    std::unordered_map<uint64_t, uint32_t> tv_of_value;
+    UvIndex tv_of_value;
+    tv_of_value.reserve(mesh.positions.size());
     for (const Triangle& t : mesh.triangles) {
       TexTriangle tt;
       for (size_t k = 0; k < 3; ++k) {
         uint32_t& tv = tv_of_vertex[t.v[k]];
         if (tv == kNone) {
           const Vec2& uv = mesh.uvs[t.v[k]];
-          auto [it, added] =
-              tv_of_value.try_emplace(uv_bits(uv), static_cast<uint32_t>(object.tex_coords.size()));
+          bool added = false;
+          tv = tv_of_value.find_or_add(uv_bits(uv), static_cast<uint32_t>(object.tex_coords.size()), &added);
           if (added) object.tex_coords.push_back(uv);
-          tv = it->second;
         }
         tt[k] = tv;
       }

@@ -9,6 +9,7 @@
 #include "off_reader.h"
 
 #include <string>
+#include <vector>
 
 namespace aam::interop {
 namespace {
@@ -22,8 +23,8 @@ std::string vertex_name(uint64_t i) {
 
 class OffReader {
 public:
-  OffReader(std::string_view bytes, const std::string& file)
-      : bytes_(bytes), file_(file), n_(bytes, 0, true, file), c_(n_.cursor()) {}
+  OffReader(std::string_view bytes, const std::string& file, detail::FaceRule& rule)
+      : bytes_(bytes), file_(file), n_(bytes, 0, true, file), c_(n_.cursor()), rule_(rule) {}
 
   void run(MeshData& mesh, MeshReadStats& stats) {
     read_header();
@@ -151,17 +152,33 @@ private:
 
   void read_faces(MeshData& mesh, MeshReadStats& stats) {
     mesh.reserve_triangles(faces_); // read_counts bounded it by the bytes
-    detail::Fan fan;
+    std::vector<uint32_t> corners;  // of the current face; length() bounds its size by the bytes
     for (uint64_t i = 0; i < faces_; ++i) {
       const uint64_t n = n_.length([&] { return "the corner count of face " + std::to_string(i); });
       ++stats.faces;
-      if (n < 3) ++stats.short_faces;
-      fan.start();
-      for (uint64_t k = 0; k < n; ++k) {
-        const uint32_t v = n_.index(
-            vertices_, [&] { return "corner " + std::to_string(k) + " of face " + std::to_string(i); });
-        if (n >= 3) fan.add(v, mesh, stats);
+      bool valid = true;
+      if (n < 3) {
+        rule_.invalid([&] {
+          return n_.message_value("3 or more corners for face " + std::to_string(i) +
+                                  " (a face has at least 3)");
+        });
+        valid = false;
       }
+      corners.clear();
+      for (uint64_t k = 0; k < n; ++k) {
+        auto what = [&] { return "corner " + std::to_string(k) + " of face " + std::to_string(i); };
+        uint32_t v = 0;
+        if (!valid) {
+          // The face is already dropped: later indices must still be
+          // integers, but are not judged (one face, one count).
+          n_.integer([&] { return "a vertex index for " + what(); });
+        } else if (n_.index(vertices_, rule_, what, &v)) {
+          corners.push_back(v);
+        } else {
+          valid = false;
+        }
+      }
+      if (valid) mesh.add_fan(corners, stats);
       c_.skip_line();
     }
   }
@@ -170,6 +187,7 @@ private:
   const std::string& file_;
   detail::TextNumbers n_;
   detail::TextCursor& c_;
+  detail::FaceRule& rule_;
   bool st_ = false, color_ = false, normals_ = false;
   uint64_t vertices_ = 0, faces_ = 0;
 };
@@ -177,11 +195,12 @@ private:
 } // namespace
 
 Status read_off(std::string_view bytes, const std::string& file_name, const std::string& object_name,
-                Document* doc, MeshReadStats* stats) {
+                Document* doc, MeshReadStats* stats, const MeshReadOptions& options) {
   return detail::run_reader(file_name, [&] {
     MeshData mesh;
     MeshReadStats counts;
-    OffReader(bytes, file_name).run(mesh, counts);
+    detail::FaceRule rule(options, counts);
+    OffReader(bytes, file_name, rule).run(mesh, counts);
     *doc = detail::make_document(std::move(mesh), object_name);
     if (stats) *stats = counts;
   });

@@ -21,16 +21,20 @@ namespace aam::interop {
 ///
 /// - Header: `[ST][C][N]OFF`, after any blank or `#` comment lines; the
 ///   counts `vertices faces [edges]` follow on the same line or a later one
-///   (the edge count is optional and ignored). `#` starts a comment anywhere.
+///   (the edge count is optional and ignored). A `#` starting a token starts
+///   a comment, anywhere (one right after a number is part of it: `1.#IND`
+///   is no number).
 /// - Vertices: `x y z [nx ny nz] [color] [s t]`, one per line; everything
 ///   after the values the header announces is ignored up to the line end
 ///   (colors, or data OpenMesh ignores too). With `ST` and `C` the texture
 ///   coordinates are the last two numbers of the line, after a color of any
 ///   length.
 /// - Faces: `n i0 ... i(n-1) [color]`, triangulated as the fan (i0,i1,i2),
-///   (i0,i2,i3), ...; the rest of the line (a color) is ignored. Faces with
-///   fewer than 3 corners are skipped (their indices still checked) and fan
-///   triangles with a repeated vertex dropped (both counted in `stats`).
+///   (i0,i2,i3), ...; the rest of the line (a color) is ignored. A face with
+///   fewer than 3 corners or an index out of range is invalid: an error, or
+///   with `options.lenient` dropped and counted in `stats` (its indices
+///   still read as integers). Fan triangles with a repeated vertex are
+///   dropped (counted in `stats`).
 /// - Positions: every vertex in file order, used or not. UV layer 0 with
 ///   `ST`: one texture vertex per distinct UV (exact bits) in order of first
 ///   use, one TI per corner.
@@ -39,8 +43,8 @@ namespace aam::interop {
 ///
 /// Returns success; InvalidInput with one line `FILE:LINE:COL: expected X,
 /// found Y` (a count the rest of the file cannot hold, a truncated file, an
-/// index out of range naming face and corner, both counted from 0 like the
-/// file's indices, a NaN or infinite coordinate naming the vertex), or
+/// invalid face naming face and corner, both counted from 0 like the file's
+/// indices, a NaN or infinite coordinate naming the vertex), or
 /// `FILE: no faces: ...`; Unsupported for binary OFF (`OFF BINARY`) and for
 /// 4OFF / nOFF (vertex dimensions other than 3). Never throws: running out
 /// of memory gives IoError. `*doc` and `*stats` are left unchanged on
@@ -52,6 +56,6 @@ namespace aam::interop {
 /// input, no allocation per face), with UVs also a table per vertex and a
 /// hash map of the distinct UVs while the texture vertices are built.
 Status read_off(std::string_view bytes, const std::string& file_name, const std::string& object_name,
-                Document* doc, MeshReadStats* stats = nullptr);
+                Document* doc, MeshReadStats* stats = nullptr, const MeshReadOptions& options = {});
 
 } // namespace aam::interop

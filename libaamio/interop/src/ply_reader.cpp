@@ -426,6 +426,7 @@ public:
   }
 
   [[noreturn]] void fail_value(const std::string& expected) const { n_.fail_value(expected); }
+  std::string message_value(const std::string& expected) const { return n_.message_value(expected); }
 
   void finish(MeshReadStats&) {
     n_.expect_end("the end of the file after the last element (the header's counts are used up)");
@@ -488,8 +489,10 @@ public:
   }
 
   [[noreturn]] void fail_value(const std::string& expected) const {
-    throw ReadFailure{Status::Code::InvalidInput, detail::byte_position(file_, offset(value_)) + "expected " +
-                                                      expected + ", found " + value_text()};
+    throw ReadFailure{Status::Code::InvalidInput, message_value(expected)};
+  }
+  std::string message_value(const std::string& expected) const {
+    return detail::byte_position(file_, offset(value_)) + "expected " + expected + ", found " + value_text();
   }
 
   void finish(MeshReadStats& stats) { stats.trailing_bytes = remaining(); }
@@ -586,8 +589,8 @@ private:
 /// Reads every element in file order from one source.
 template <class Source> class DataReader {
 public:
-  DataReader(Source& src, const Header& h, MeshData& mesh, MeshReadStats& stats)
-      : src_(src), h_(h), mesh_(mesh), stats_(stats), vertex_count_(h.vertex->count) {}
+  DataReader(Source& src, const Header& h, MeshData& mesh, MeshReadStats& stats, detail::FaceRule& rule)
+      : src_(src), h_(h), mesh_(mesh), stats_(stats), rule_(rule), vertex_count_(h.vertex->count) {}
 
   void run() {
     for (const Element& e : h_.elements) {
@@ -647,19 +650,23 @@ private:
     }
   }
 
-  /// A vertex index, checked against the vertex count.
-  template <class What> uint32_t index(const Property& p, const What& what) {
+  /// A vertex index, checked against the vertex count: false when it is
+  /// out of range and the rule (lenient) drops the face.
+  template <class What> bool index(const Property& p, const What& what, uint32_t* out) {
     const int64_t v = src_.integer(p.type, [&] { return "a vertex index for " + what(); });
-    if (v < 0 || static_cast<uint64_t>(v) >= vertex_count_) fail_range(what);
-    return static_cast<uint32_t>(v);
+    if (v < 0 || static_cast<uint64_t>(v) >= vertex_count_) {
+      out_of_range(what);
+      return false;
+    }
+    *out = static_cast<uint32_t>(v);
+    return true;
   }
-  template <class What> [[noreturn]] void fail_range(const What& what) {
-    src_.fail_value(detail::index_expectation(vertex_count_, what()));
+  template <class What> void out_of_range(const What& what) {
+    rule_.invalid([&] { return src_.message_value(detail::index_expectation(vertex_count_, what())); });
   }
 
   void read_faces(const Element& e) {
     mesh_.reserve_triangles(e.count); // check_counts bounded it by the bytes
-    detail::Fan fan;
     for (uint64_t i = 0; i < e.count; ++i) {
       src_.start_record(e, i);
       for (const Property& prop : e.properties) {
@@ -670,13 +677,28 @@ private:
         const uint64_t n =
             src_.list_length(prop, [&] { return quoted(prop.name) + " of face " + std::to_string(i); });
         ++stats_.faces;
-        if (n < 3) ++stats_.short_faces;
-        fan.start();
-        for (uint64_t k = 0; k < n; ++k) {
-          const uint32_t v =
-              index(prop, [&] { return "corner " + std::to_string(k) + " of face " + std::to_string(i); });
-          if (n >= 3) fan.add(v, mesh_, stats_);
+        bool valid = true;
+        if (n < 3) {
+          rule_.invalid([&] {
+            return src_.message_value("3 or more entries in " + quoted(prop.name) + " of face " +
+                                      std::to_string(i) + " (a face has at least 3 corners)");
+          });
+          valid = false;
         }
+        corners_.clear(); // list_length bounded its size by the bytes
+        for (uint64_t k = 0; k < n; ++k) {
+          auto what = [&] { return "corner " + std::to_string(k) + " of face " + std::to_string(i); };
+          uint32_t v = 0;
+          if (!valid) {
+            // The face is already dropped: the rest is read, not judged.
+            src_.integer(prop.type, [&] { return "a vertex index for " + what(); });
+          } else if (index(prop, what, &v)) {
+            corners_.push_back(v);
+          } else {
+            valid = false;
+          }
+        }
+        if (valid) mesh_.add_fan(corners_, stats_);
       }
     }
   }
@@ -705,7 +727,12 @@ private:
             position = 0;
             continue;
           }
-          if (v < 0 || static_cast<uint64_t>(v) >= vertex_count_) fail_range(what);
+          if (v < 0 || static_cast<uint64_t>(v) >= vertex_count_) {
+            // Lenient: the strip ends here, as at a -1; its triangles so far stay.
+            out_of_range(what);
+            position = 0;
+            continue;
+          }
           const uint32_t c = static_cast<uint32_t>(v);
           if (position >= 2) {
             // Odd triangles of a strip are wound the other way round.
@@ -741,30 +768,36 @@ private:
   const Header& h_;
   MeshData& mesh_;
   MeshReadStats& stats_;
+  detail::FaceRule& rule_;
   const uint64_t vertex_count_;
+  std::vector<uint32_t> corners_; ///< of the current face
 };
 
-template <class Source> void read_data(Source src, const Header& h, MeshData& mesh, MeshReadStats& stats) {
-  DataReader<Source>(src, h, mesh, stats).run();
+template <class Source>
+void read_data(Source src, const Header& h, MeshData& mesh, MeshReadStats& stats, detail::FaceRule& rule) {
+  DataReader<Source>(src, h, mesh, stats, rule).run();
 }
 
 } // namespace
 
 Status read_ply(std::string_view bytes, const std::string& file_name, const std::string& object_name,
-                Document* doc, MeshReadStats* stats) {
+                Document* doc, MeshReadStats* stats, const MeshReadOptions& options) {
   return detail::run_reader(file_name, [&] {
     Header h = HeaderParser(bytes, file_name).parse();
     assign_roles(h, bytes, file_name);
     check_counts(h, bytes, file_name);
     MeshData mesh;
     MeshReadStats counts;
+    detail::FaceRule rule(options, counts);
     switch (h.format) {
-    case DataFormat::Ascii: read_data(AsciiSource(bytes, h.data_offset, file_name), h, mesh, counts); break;
+    case DataFormat::Ascii:
+      read_data(AsciiSource(bytes, h.data_offset, file_name), h, mesh, counts, rule);
+      break;
     case DataFormat::BinaryLittle:
-      read_data(BinarySource<false>(bytes, h.data_offset, file_name), h, mesh, counts);
+      read_data(BinarySource<false>(bytes, h.data_offset, file_name), h, mesh, counts, rule);
       break;
     case DataFormat::BinaryBig:
-      read_data(BinarySource<true>(bytes, h.data_offset, file_name), h, mesh, counts);
+      read_data(BinarySource<true>(bytes, h.data_offset, file_name), h, mesh, counts, rule);
       break;
     }
     if (mesh.triangles.empty()) {

@@ -24,14 +24,16 @@ namespace aam::interop {
 ///   scalar type; ASCII numbers are read directly as float).
 /// - Faces: each `face` (`vertex_indices` or `vertex_index`, a list of an
 ///   integer type) as the fan (v0,v1,v2), (v0,v2,v3), ... (what OpenMesh's
-///   TriMesh does with a polygon); faces with fewer than 3 corners are
-///   skipped (their indices still checked) and fan triangles with a
-///   repeated vertex dropped (both counted in `stats`).
+///   TriMesh does with a polygon). A face with fewer than 3 corners or an
+///   index out of range is invalid: an error, or with `options.lenient`
+///   dropped and counted in `stats`. Fan triangles with a repeated vertex
+///   are dropped (counted in `stats`).
 /// - Strips: each list of a `tristrips` element (same property) holds strips
 ///   separated by -1 (or, for an unsigned entry type, its largest value);
 ///   triangle i of a strip is (s[i], s[i+1], s[i+2]), with the first two
 ///   swapped for odd i, and triangles with a repeated vertex are dropped, as
-///   MeshLab decodes them.
+///   MeshLab decodes them. An entry out of range is an error, or with
+///   `options.lenient` ends its strip there (counted as an invalid face).
 /// - UV layer 0 when the vertices have one of u/s/texture_u/texcoord_u and
 ///   one of v/t/texture_v/texcoord_v (the first of each): one texture vertex
 ///   per distinct UV (exact bits) in order of first use, one TI per corner.
@@ -44,8 +46,8 @@ namespace aam::interop {
 /// Returns success, or InvalidInput with one line: `FILE:LINE:COL: expected
 /// X, found Y` for the header and ASCII data, `FILE: byte N: expected X,
 /// found Y` for binary data, e.g. a count the rest of the file cannot hold,
-/// a truncated file, an index out of range (naming face and corner, both
-/// counted from 0 like the file's indices), a coordinate that is NaN or
+/// a truncated file, an invalid face (naming face and corner, both counted
+/// from 0 like the file's indices), a coordinate that is NaN or
 /// infinite (naming the vertex), or no faces (naming the elements found).
 /// Never throws: running out of memory gives IoError. `*doc` and `*stats`
 /// are left unchanged on failure.
@@ -56,6 +58,6 @@ namespace aam::interop {
 /// input, no allocation per face), with UVs also a table per vertex and a
 /// hash map of the distinct UVs while the texture vertices are built.
 Status read_ply(std::string_view bytes, const std::string& file_name, const std::string& object_name,
-                Document* doc, MeshReadStats* stats = nullptr);
+                Document* doc, MeshReadStats* stats = nullptr, const MeshReadOptions& options = {});
 
 } // namespace aam::interop

@@ -4,8 +4,10 @@
 
 #include <aam/document.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace aam {
@@ -20,6 +22,18 @@ std::optional<Format> format_from_path(const std::string& path);
 
 const char* format_name(Format format); ///< "AAM", "OBJ", "PLY", "OFF", "STL"
 const char* format_key(Format format);  ///< "aam", "obj", "ply", "off", "stl" (JSON reports)
+
+/// The format a file is in, from its first bytes `head` (4 KB are plenty)
+/// and its size: AAM (BINARY, an AAM_* header or MATERIALS first), PLY
+/// (`ply`), OFF (`[ST][C][N][4][n]OFF`), STL (binary: an 80-byte header and
+/// a triangle count that gives the size exactly; else `solid`), OBJ (a
+/// first statement such as `v`, `f`, `o`, `mtllib`); comments (`#`) and
+/// blank lines before it are skipped. Nothing when it looks like none.
+std::optional<Format> sniff_format(std::string_view head, uint64_t file_size);
+
+/// sniff_format of the file at `path` (its first 4 KB and its size); nothing
+/// also when it cannot be read (the reader then says why).
+std::optional<Format> sniff_file_format(const std::string& path);
 
 /// "an .aam, .obj, .ply, .off or .stl extension (any case)": for messages.
 const char* known_extensions();
