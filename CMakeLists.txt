@@ -53,6 +53,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(libaamio)
+add_subdirectory(raytrace)
 add_subdirectory(host)
 add_subdirectory(filters)
 add_subdirectory(cli)

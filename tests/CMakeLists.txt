@@ -27,6 +27,7 @@ aam_test(test_real_files SOURCES test_real_files.cpp LIBS aamio)
 aam_test(test_data_files SOURCES test_data_files.cpp LIBS aamio)
 aam_test(test_queries SOURCES test_queries.cpp LIBS aamio)
 aam_test(test_file_io SOURCES test_file_io.cpp LIBS aamio)
+aam_test(test_raytrace SOURCES test_raytrace.cpp LIBS aam_raytrace)
 aam_test(test_openmesh_bridge SOURCES test_openmesh_bridge.cpp LIBS aamio_interop)
 aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_interop)
 # The PLY and OFF readers are internal to interop; their test reaches into
