@@ -10,7 +10,9 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <csignal>
 #include <fcntl.h>
+#include <pthread.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -72,6 +74,29 @@ void unregister_live(const std::string& path) {
       return;
     }
 }
+
+/// Holds back the signals that end a process with its temporaries removed
+/// (SIGINT, SIGTERM, SIGHUP) for a scope: a handler that runs between the
+/// creation of a temporary and its registration would miss it, and one
+/// that runs between two renames of a group would leave half the group
+/// replaced. A signal that arrives meanwhile is delivered when the scope
+/// ends.
+class TerminationSignalsHeld {
+public:
+  TerminationSignalsHeld() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP})
+      sigaddset(&set, sig);
+    pthread_sigmask(SIG_BLOCK, &set, &previous_);
+  }
+  ~TerminationSignalsHeld() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  TerminationSignalsHeld(const TerminationSignalsHeld&) = delete;
+  TerminationSignalsHeld& operator=(const TerminationSignalsHeld&) = delete;
+
+private:
+  sigset_t previous_;
+};
 
 } // namespace
 
@@ -169,9 +194,13 @@ Status write_temporary(const std::string& path, std::string_view bytes, std::str
   if (Status s = resolve_output(path, &target); !s.ok()) return s;
   // The temporary lives in the target's directory, so rename() is atomic.
   std::string tmp = target + ".tmp-XXXXXX";
-  int fd = ::mkstemp(tmp.data());
+  int fd = -1;
+  {
+    TerminationSignalsHeld held;
+    fd = ::mkstemp(tmp.data());
+    if (fd >= 0) register_live(tmp);
+  }
   if (fd < 0) return Status::io(path + ": cannot create a temporary file: " + std::strerror(errno));
-  register_live(tmp);
   auto discard = [&] {
     ::unlink(tmp.c_str());
     unregister_live(tmp);
@@ -239,6 +268,7 @@ Status write_files_atomic(const std::vector<FileToWrite>& files, const std::func
     discard(0);
     return Status::cancelled("cancelled before the files were renamed into place; none was written");
   }
+  TerminationSignalsHeld held; // a signal does not cut the group of renames in two
   for (size_t i = 0; i < files.size(); ++i)
     if (Status s = rename_temporary(temporaries[i], files[i].path); !s.ok()) {
       discard(i + 1);
