@@ -54,6 +54,8 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(libaamio)
 add_subdirectory(raytrace)
+add_subdirectory(image)
+add_subdirectory(render)
 add_subdirectory(host)
 add_subdirectory(filters)
 add_subdirectory(cli)

@@ -2,6 +2,8 @@
 
 #include "uv_seams.h"
 
+#include "common/union_find.h"
+
 #include <aam/aamio.h>
 
 #include <algorithm>
@@ -103,20 +105,6 @@ std::vector<LayerTriangle> layer_triangles(const Document& doc, const Object& o,
   }
   return out;
 }
-
-struct UnionFind {
-  std::vector<uint32_t> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent[x] != x)
-      x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void join(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 /// Closest point of triangle (a, b, c) to p, as barycentric weights
 /// (Ericson, Real-Time Collision Detection, 5.1.5), and its squared distance.
@@ -276,7 +264,7 @@ size_t charts_of(const std::vector<LayerTriangle>& tris, std::vector<uint32_t>& 
       sides.push_back({uint64_t(a) << 32 | b, ua, ub, t});
     }
   std::sort(sides.begin(), sides.end(), [](const EdgeSide& x, const EdgeSide& y) { return x.edge < y.edge; });
-  UnionFind uf(tris.size());
+  aam::filters::UnionFind uf(tris.size());
   for (size_t i = 0; i < sides.size();) {
     size_t j = i;
     while (j < sides.size() && sides[j].edge == sides[i].edge)
@@ -284,7 +272,7 @@ size_t charts_of(const std::vector<LayerTriangle>& tris, std::vector<uint32_t>& 
     for (size_t a = i; a < j; ++a)
       for (size_t b = a + 1; b < j; ++b)
         if (sides[a].uv_lo == sides[b].uv_lo && sides[a].uv_hi == sides[b].uv_hi)
-          uf.join(sides[a].tri, sides[b].tri);
+          uf.unite(sides[a].tri, sides[b].tri);
     i = j;
   }
   chart.resize(tris.size());

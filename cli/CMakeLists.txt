@@ -34,8 +34,11 @@ add_executable(aamopt
   cmd_run.cpp
   cmd_filters.cpp
   cmd_help.cpp
+  cmd_render.cpp
+  cmd_bake.cpp
 )
 target_link_libraries(aamopt PRIVATE aam_cli aam_warnings)
+target_link_libraries(aamopt PRIVATE aam_render aam_image)
 target_compile_definitions(aamopt PRIVATE AAMOPT_VERSION="${PROJECT_VERSION}")
 # Built into the build root (CMAKE_RUNTIME_OUTPUT_DIRECTORY), next to the
 # filter plugins it loads.

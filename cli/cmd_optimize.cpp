@@ -205,7 +205,7 @@ Command register_optimize(CLI::App& parent) {
                   "simplify's error; --compare adds the distances to IN, measured as aamopt compare\n"
                   "does but bounded for speed (--hausdorff-error 0.001 of IN's diagonal and --samples\n"
                   "20000 by default; a progress line shows which level is measured).\n\n") +
-      session_help() +
+      session_help() + report_help() +
       "\nExamples:\n"
       "  aamopt optimize scene.aam -o scene-opt.aam\n"
       "  aamopt optimize scene.aam -o scene-opt.aam --binary --weld=0.01 --normals --split --reorder\n"

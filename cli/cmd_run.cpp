@@ -88,7 +88,7 @@ Command register_run(CLI::App& parent) {
           "unknown key, filter or parameter, a value of the wrong type or out of range) is a\n"
           "usage error (exit 2): it would fail every asset alike. --binary, --text, --eol and\n"
           "--precision override the pipeline's \"output\".\n\n") +
-      session_help() +
+      session_help() + report_help() +
       "\nExamples:\n"
       "  aamopt run data/pipelines/render-ready.json scene.aam -o scene-opt.aam\n"
       "  for f in assets/*.aam; do aamopt run p.json \"$f\" -o \"out/${f##*/}\" -q || echo \"$f\"; done");

@@ -32,5 +32,7 @@ Command register_filters(CLI::App& parent);  ///< cmd_filters.cpp
 Command register_help(CLI::App& parent);     ///< cmd_help.cpp
 Command register_optimize(CLI::App& parent); ///< cmd_optimize.cpp
 Command register_run(CLI::App& parent);      ///< cmd_run.cpp
+Command register_render(CLI::App& parent);   ///< cmd_render.cpp
+Command register_bake(CLI::App& parent);     ///< cmd_bake.cpp
 
 } // namespace aam::cli

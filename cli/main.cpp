@@ -19,7 +19,8 @@ namespace {
 constexpr aam::cli::RegisterCommand kCommands[] = {
     aam::cli::register_info,    aam::cli::register_validate, aam::cli::register_convert,
     aam::cli::register_compare, aam::cli::register_optimize, aam::cli::register_run,
-    aam::cli::register_filters, aam::cli::register_help,
+    aam::cli::register_bake,    aam::cli::register_render,   aam::cli::register_filters,
+    aam::cli::register_help,
 };
 
 } // namespace

@@ -13,9 +13,51 @@ bool stderr_is_terminal() {
 
 void ProgressBar::step_started(size_t index, size_t count, const host::Step& step) {
   if (!enabled_) return;
-  label_ = "[" + std::to_string(index + 1) + "/" + std::to_string(count) + "] " + step.info().id;
+  label_ = step_label_ =
+      "[" + std::to_string(index + 1) + "/" + std::to_string(count) + "] " + step.info().id;
+  step_start_ = Clock::now();
+  phase_units_ = 0;
+  fraction_ = 0;
   shown_ = -1;
   draw(0);
+}
+
+void ProgressBar::step_phase(std::string_view name, double from, double to, uint64_t units,
+                             std::string_view unit) {
+  if (!enabled_) return;
+  label_ = step_label_ + ": " + std::string(name);
+  phase_start_ = Clock::now();
+  phase_from_ = from;
+  phase_to_ = to;
+  phase_units_ = units;
+  phase_unit_ = std::string(unit);
+  draw(shown_ < 0 ? 0 : shown_);
+}
+
+std::string ProgressBar::rate_text(double fraction) const {
+  if (phase_units_ == 0 || !(phase_to_ > phase_from_)) return {};
+  const auto now = Clock::now();
+  const double phase_seconds = std::chrono::duration<double>(now - phase_start_).count();
+  const double step_seconds = std::chrono::duration<double>(now - step_start_).count();
+  const double phase_done =
+      std::min(1.0, std::max(0.0, (fraction - phase_from_) / (phase_to_ - phase_from_)));
+  if (phase_seconds < 0.5 || phase_done <= 0) return {};
+  const double rate = phase_done * static_cast<double>(phase_units_) / phase_seconds;
+  char number[32];
+  if (rate >= 1e6)
+    std::snprintf(number, sizeof number, "%.1fM", rate / 1e6);
+  else if (rate >= 1e3)
+    std::snprintf(number, sizeof number, "%.1fk", rate / 1e3);
+  else
+    std::snprintf(number, sizeof number, "%.0f", rate);
+  std::string text = "  " + std::string(number) + " " + phase_unit_ + "/s";
+  if (fraction > 0.02) {
+    const long left = std::lround(step_seconds * (1 - fraction) / fraction);
+    char eta[32];
+    std::snprintf(eta, sizeof eta, ", %ld:%02ld left", left / 60, left % 60);
+    text += eta;
+  }
+  return text;
 }
 
 bool ProgressBar::step_progress(double fraction) {
@@ -23,6 +65,7 @@ bool ProgressBar::step_progress(double fraction) {
   // note: NaN or values outside 0..1 from a sloppy filter must not make
   // the bar overflow its line.
   double f = std::isfinite(fraction) ? std::min(1.0, std::max(0.0, fraction)) : 0.0;
+  fraction_ = f;
   int percent = static_cast<int>(f * 100.0);
   if (percent != shown_) draw(percent);
   return true;
@@ -52,7 +95,8 @@ void ProgressBar::draw(int percent) {
   int filled = percent * kWidth / 100;
   std::string bar(static_cast<size_t>(filled), '#');
   bar.append(static_cast<size_t>(kWidth - filled), '.');
-  std::fprintf(out_, "\r\033[K%s  [%s] %3d%%", label_.c_str(), bar.c_str(), percent);
+  std::fprintf(out_, "\r\033[K%s  [%s] %3d%%%s", label_.c_str(), bar.c_str(), percent,
+               rate_text(fraction_).c_str());
   std::fflush(out_);
   drawn_ = true;
   shown_ = percent;

@@ -20,8 +20,14 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <optional>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
 
 namespace aam::cli {
 
@@ -62,15 +68,18 @@ void finish_output_flags(const OutputOptions& options, OutputFlags& flags) {
 const char* session_help() {
   return "OUT is always AAM, written as IN was (a binary file stays binary, text keeps its line\n"
          "ends) unless --binary or --text says otherwise; --eol and --precision ask for text. It\n"
-         "is written to a temporary file in OUT's\n"
-         "directory and renamed over OUT, only once every step has succeeded; IN is never\n"
-         "overwritten unless --in-place is given. One line per step goes to stdout\n"
-         "(`weld: merged 12 vertices, ...`), then `IN -> OUT (...)`; a progress bar goes to stderr\n"
-         "when it is a terminal. --json REPORT writes the steps, their parameters and outputs,\n"
-         "and the written file as JSON (no timings: equal runs give equal reports), only when\n"
-         "OUT was written. Ctrl-C stops the running step: nothing is written, exit 130.\n"
+         "is written to a temporary file in OUT's directory and renamed over OUT, only once every\n"
+         "step has succeeded; IN is never overwritten unless --in-place is given. One line per\n"
+         "step goes to stdout, then `IN -> OUT (...)`; a progress bar goes to stderr when it is a\n"
+         "terminal. Ctrl-C stops the running step: nothing is written, exit 130.\n"
          "Exit 1 when IN is invalid or a step fails on it, 2 for a bad command line (also an\n"
          "unknown filter or parameter), 3 when IN cannot be read or OUT cannot be written.\n";
+}
+
+const char* report_help() {
+  return "--json REPORT writes the steps, their parameters and outputs, and the written files as\n"
+         "JSON (aamopt-report/1; no timings: equal runs give equal reports), only when OUT was\n"
+         "written.\n";
 }
 
 int usage_error(const std::string& command, const std::string& message) {
@@ -201,8 +210,19 @@ int exit_code_for(const Status& s) {
 class SessionObserver : public ProgressBar {
 public:
   SessionObserver(bool bar, bool summaries) : ProgressBar(stderr, bar), summaries_(summaries) {}
+  void step_started(size_t index, size_t count, const host::Step& step) override {
+    ProgressBar::step_started(index, count, step);
+    step_ = step.info().id;
+    open_phase("", 0, "");
+  }
+  void step_phase(std::string_view name, double from, double to, uint64_t units,
+                  std::string_view unit) override {
+    ProgressBar::step_phase(name, from, to, units, unit);
+    open_phase(std::string(name), units, std::string(unit));
+  }
   void step_finished(size_t index, size_t count, const host::Step& step,
                      const FilterResult& result) override {
+    close_phase();
     ProgressBar::step_finished(index, count, step, result);
     if (summaries_ && result.status.ok()) {
       fmt::print("{}{}: {}\n", prefix_, step.info().id, result.summary.empty() ? "done" : result.summary);
@@ -213,9 +233,32 @@ public:
     prefix_ = count > 1 ? fmt::format("lod{}: ", level) : std::string();
   }
 
+  /// The phases of every step that ran, with their times (a step's work
+  /// before its first phase is a phase named "", left out when it took no
+  /// measurable time).
+  const std::vector<PhaseTime>& phases() const { return phases_; }
+
 private:
+  using Clock = std::chrono::steady_clock;
+  void open_phase(std::string name, uint64_t units, std::string unit) {
+    close_phase();
+    phases_.push_back({step_, std::move(name), 0, units, std::move(unit)});
+    started_ = Clock::now();
+    open_ = true;
+  }
+  void close_phase() {
+    if (!open_) return;
+    phases_.back().seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+    if (phases_.back().phase.empty() && phases_.back().seconds < 1e-3) phases_.pop_back();
+    open_ = false;
+  }
+
   bool summaries_;
   std::string prefix_;
+  std::string step_;
+  std::vector<PhaseTime> phases_;
+  Clock::time_point started_{};
+  bool open_ = false;
 };
 
 /// A level that ended more than 10 % above its target is a warning on
@@ -270,7 +313,8 @@ int measure_outputs(const Document& original, const host::PlanResult& result, co
 }
 
 void print_outputs(const SessionRequest& request, const Targets& targets, const host::PlanResult& result,
-                   const std::vector<std::optional<measure::SurfaceDistance>>& measured) {
+                   const std::vector<std::optional<measure::SurfaceDistance>>& measured,
+                   const std::vector<std::vector<std::string>>& extra) {
   const WriteOptions& w = targets.write;
   const std::string encoding =
       w.encoding == Encoding::Binary ? "binary" : fmt::format("text, {}", line_end_name(w.line_end));
@@ -280,6 +324,8 @@ void print_outputs(const SessionRequest& request, const Targets& targets, const 
                plural(out.doc.objects.size(), "object", "objects"),
                plural(out.doc.vertex_count(), "vertex", "vertices"),
                plural(out.doc.triangle_count(), "triangle", "triangles"));
+    if (i < extra.size() && !extra[i].empty())
+      fmt::print("{} also wrote: {}\n", targets.files[i], join(extra[i]));
     if (request.plan.lod) {
       const size_t base = result.chain_triangles;
       const std::optional<double> error = host::reported_error(out.steps, request.plan.lod->reduce.info().id);
@@ -333,7 +379,16 @@ int run_session(const SessionRequest& request) {
       targets.chain ? "nothing was written" : targets.files[0] + " was not written";
   host::install_interrupt_handler();
   SessionObserver observer(!request.flags.quiet && stderr_is_terminal(), summaries);
-  host::PlanResult result = host::run_plan(std::move(*loaded.document), request.plan, &observer);
+  // note: files a filter makes (lightmap pages) are named after OUT's stem.
+  host::Plan plan = request.plan;
+  plan.output_name =
+      fs::path(request.plan.lod && request.plan.lod->ratios.size() > 1 ? request.flags.out : targets.files[0])
+          .stem()
+          .string();
+  // and the textures IN's materials name are looked up beside IN.
+  plan.input_dir = fs::path(in).parent_path().string();
+  if (plan.input_dir.empty()) plan.input_dir = ".";
+  host::PlanResult result = host::run_plan(std::move(*loaded.document), plan, &observer);
   observer.clear();
   if (!result.status.ok()) {
     print_error(in, fmt::format("{}; {}", result.status.message, not_written));
@@ -355,6 +410,35 @@ int run_session(const SessionRequest& request) {
   std::vector<std::string> bytes;
   for (const host::PlanOutput& out : result.outputs)
     bytes.push_back(write_string(out.doc, targets.write));
+  // Where each output's own files go: beside it. Levels share the files of
+  // the steps before the chain, which are written once.
+  std::vector<std::vector<std::string>> extra(result.outputs.size());
+  std::vector<FileToWrite> files;
+  for (size_t i = 0; i < bytes.size(); ++i)
+    files.push_back({targets.files[i], bytes[i]});
+  for (size_t i = 0; i < result.outputs.size(); ++i)
+    for (const FilterFile& f : result.outputs[i].files) {
+      const std::string path = (fs::path(targets.files[i]).parent_path() / f.name).string();
+      extra[i].push_back(path);
+      auto same =
+          std::find_if(files.begin(), files.end(), [&](const FileToWrite& w) { return w.path == path; });
+      if (same != files.end()) {
+        if (same->bytes != f.bytes || same - files.begin() < static_cast<std::ptrdiff_t>(bytes.size())) {
+          print_error(path, "two outputs of this run would be written to this file; " + not_written);
+          return kExitInvalidInput;
+        }
+        continue;
+      }
+      if (path == in || same_file(in, path) || path == targets.report || same_file(targets.report, path)) {
+        print_error(path, "a file the run makes would overwrite IN or the report; " + not_written);
+        return kExitInvalidInput;
+      }
+      if (Status s = check_output_path(path); !s.ok()) {
+        print_status_error(path, s);
+        return kExitIoError;
+      }
+      files.push_back({path, f.bytes});
+    }
   // The report is made before anything is written and a report file goes
   // with the outputs, all or none: an exit code never says failure for a
   // run whose OUT was replaced.
@@ -363,12 +447,12 @@ int run_session(const SessionRequest& request) {
     std::vector<host::WrittenFile> written;
     for (size_t i = 0; i < bytes.size(); ++i)
       written.push_back({targets.files[i], bytes[i].size(),
-                         i < measured.size() && measured[i] ? compare_json(*measured[i]) : Json(nullptr)});
-    report = host::json_text(host::report_json(report_of, request.plan, result, written)) + "\n";
+                         i < measured.size() && measured[i] ? compare_json(*measured[i]) : Json(nullptr),
+                         extra[i]});
+    Json generic = host::report_json(report_of, plan, result, written);
+    if (request.report_shape) generic = request.report_shape(std::move(generic), observer.phases());
+    report = host::json_text(generic) + "\n";
   }
-  std::vector<FileToWrite> files;
-  for (size_t i = 0; i < bytes.size(); ++i)
-    files.push_back({targets.files[i], bytes[i]});
   if (!targets.report.empty() && !report_to_stdout) files.push_back({targets.report, report});
   size_t failed = 0;
   if (Status s = write_files_atomic(
@@ -381,7 +465,7 @@ int run_session(const SessionRequest& request) {
     print_status_error(files[failed].path, s);
     return kExitIoError;
   }
-  if (summaries) print_outputs(request, targets, result, measured);
+  if (summaries) print_outputs(request, targets, result, measured, extra);
   if (report_to_stdout) fmt::print("{}", report);
   return kExitOk;
 }

@@ -10,9 +10,13 @@
 #include "surface_distance.h"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace aam::cli {
 
@@ -44,8 +48,28 @@ OutputOptions add_output_options(CLI::App* app, OutputFlags& flags);
 /// Copies the counts of `options` into `flags` and lower-cases --eol.
 void finish_output_flags(const OutputOptions& options, OutputFlags& flags);
 
-/// The help paragraph shared by both commands: output, in-place, report, exit codes.
+/// The help paragraph shared by the commands that run a session: output,
+/// in-place, progress, Ctrl-C, exit codes.
 const char* session_help();
+
+/// The help sentence on the generic report (optimize, run; bake has its own).
+const char* report_help();
+
+/// How long a phase of a step took (Progress::phase), measured by the
+/// session for people. Times vary from run to run: a report that holds
+/// them is not one to cache (the generic report holds none).
+struct PhaseTime {
+  std::string step;  ///< the filter id
+  std::string phase; ///< "" for the step's work before its first phase
+  double seconds = 0;
+  uint64_t units = 0; ///< as the filter declared them (0: none)
+  std::string unit;
+};
+
+/// Makes the report file's JSON from the generic one (aamopt-report/1) and
+/// the phases' times.
+using ReportShape = std::function<nlohmann::ordered_json(nlohmann::ordered_json generic,
+                                                         const std::vector<PhaseTime>& phases)>;
 
 struct SessionRequest {
   std::string command; ///< "optimize" or "run", for messages and the report
@@ -62,6 +86,8 @@ struct SessionRequest {
   /// `--strict-targets`: a level of the chain more than 10 % above its
   /// target fails the run (exit 1, nothing written) instead of a warning.
   bool strict_targets = false;
+  /// A command's own report (`bake`'s aamopt-bake/1); empty: the generic one.
+  ReportShape report_shape;
 };
 
 /// Runs the session; returns an ExitCode (exit_codes.h).

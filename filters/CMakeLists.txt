@@ -8,6 +8,24 @@
 #   aam_filter_names     the core filters' ids and the parameter names the CLI
 #                        sets (names/aam/core_filter_names.h): names, no code
 find_package(meshoptimizer REQUIRED)
+find_package(TBB REQUIRED) # before CGAL, whose Find modules include an old FindTBB
+# The baker's lightmap atlas (bake/atlas.cpp) flattens charts with CGAL's
+# Surface_mesh_parameterization (header-only, Eigen for its solvers; only
+# bake/chart_param.cpp includes it) and packs them with stb_rect_pack (the
+# implementation is in Debian's libstb.so). OpenMesh was found at the top
+# level before this, so CGAL's Find modules cannot break it; like every
+# find_package here, what CGAL sets stays in this directory's scope.
+find_package(CGAL REQUIRED)
+find_package(Eigen3 3.1.0 REQUIRED) # CGAL's solvers; EIGEN3_FOUND is what the next line looks at
+include(CGAL_Eigen3_support)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# The one CGAL translation unit, on its own so that CGAL's compile flags
+# (-frounding-math) stay off the other filters; its objects go into
+# aam_filters, its link dependencies (GMP, MPFR) with them.
+add_library(aam_bake_param OBJECT bake/chart_param.cpp)
+target_link_libraries(aam_bake_param PRIVATE CGAL::CGAL CGAL::Eigen3_support aam_warnings)
+set_target_properties(aam_bake_param PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 add_library(aam_filter_names INTERFACE)
 target_include_directories(aam_filter_names INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/names)
@@ -22,15 +40,34 @@ foreach(line ${core_filter_lines})
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS core_filters.def)
 
+# The baker's other parts (bake.cpp is the filter): lights, scene, UV layer,
+# texels, integrator (Embree through aam_raytrace, TBB over rows), denoiser,
+# seams, pages (aam_image).
+set(bake_sources
+  bake/lights.cpp
+  bake/geometry.cpp
+  bake/texture_color.cpp
+  bake/uv_layer.cpp
+  bake/texels.cpp
+  bake/integrator.cpp
+  bake/fill.cpp
+  bake/denoise.cpp
+  bake/seams.cpp
+  bake/lightmap.cpp
+  bake/apply.cpp
+)
+
 add_library(aam_filters STATIC
   ${core_filter_sources}
   common/remap.cpp
   common/merge.cpp
   simplify/simplify_core.cpp
+  bake/atlas.cpp
+  ${bake_sources}
 )
 target_include_directories(aam_filters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aam_filters PUBLIC aamio aamio_filter aam_filter_names
-  PRIVATE meshoptimizer::meshoptimizer aam_warnings)
+  PRIVATE meshoptimizer::meshoptimizer aam_warnings aam_bake_param PkgConfig::STB aam_raytrace aam_image TBB::tbb)
 # Hidden: linked into a plugin, the algorithms must not become exports of
 # the .so (only AAM_DECLARE_PLUGIN's entry point is), or a host or another
 # plugin defining the same names could interpose on them.

@@ -47,6 +47,8 @@ add_dependencies(test_cli_hardening aamopt)
 foreach(t weld compact cleanup normals split reorder filter_invariants simplify)
   aam_test(test_${t} SOURCES filters/test_${t}.cpp LIBS aam_filters)
 endforeach()
+# The baker's lightmap atlas (filters/bake/atlas.h, internal to aam_filters).
+aam_test(test_atlas SOURCES filters/test_atlas.cpp LIBS aam_filters)
 aam_test(test_filter_host SOURCES filters/test_filter_host.cpp LIBS aam_host aam_filters aam_cli)
 aam_test(test_filter_binding SOURCES filters/test_filter_binding.cpp LIBS aam_host aam_filters)
 add_dependencies(test_filter_host aam_test_plugins aamopt_filter_core)
@@ -80,3 +82,19 @@ set_tests_properties(filters_doc PROPERTIES LABELS filters_doc)
 # readers, which they replace, for the documents files gave before).
 aam_test(test_obj_stl_readers SOURCES interop/test_obj_stl_readers.cpp LIBS aamio_interop)
 target_include_directories(test_obj_stl_readers PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
+
+# Pictures (image/) and the renderer (render/, and `aamopt render`).
+# test_image makes a JPG with stb_image_write (in Debian's libstb.so).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+aam_test(test_image SOURCES test_image.cpp LIBS aam_image PkgConfig::STB)
+# (Imported targets are per directory: find TBB here too, for global_control.)
+find_package(TBB REQUIRED)
+aam_test(test_render SOURCES test_render.cpp LIBS aam_render aam_image aam_filters aam_clitest TBB::tbb)
+aam_test(test_cli_render SOURCES test_cli_render.cpp LIBS aam_clitest aam_image aamio)
+add_dependencies(test_cli_render aamopt)
+
+# The lightmap baker (filters/bake.h and its parts in filters/bake/).
+aam_test(test_bake SOURCES filters/test_bake.cpp LIBS aam_filters aam_image TBB::tbb)
+aam_test(test_cli_bake SOURCES test_cli_bake.cpp LIBS aamio aam_image aam_clitest nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_bake aamopt aamopt_filter_core)

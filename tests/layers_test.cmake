@@ -11,9 +11,15 @@
 #   filters            libaamio core, the filter contract (aam/filter.h,
 #                      aam/filter_binding.h), aam/core_filter_names.h,
 #                      meshoptimizer
+#                      and, for the baker: raytrace, image, TBB, CGAL
+#                      (in bake/chart_param.cpp only)
 #   measure            libaamio core, CGAL
-#   cli                libaamio (core and interop), host, measure,
-#                      aam/core_filter_names.h; never a filter's header
+#   raytrace           Embree only (nothing of aamopt)
+#   image              libaamio core (Status), libpng, stb
+#   render             libaamio core, raytrace, image, TBB
+#   cli                libaamio (core and interop), host, measure, image,
+#                      render, aam/core_filter_names.h; never a filter's
+#                      header
 #
 # A quoted include must name a file of the including layer's own directory
 # (cli may also quote measure's headers). Run as:
@@ -26,9 +32,12 @@ set(contract_headers filter.h filter_binding.h)
 
 set(failures "")
 
-# check_layer(NAME DIRS d... ALLOW_AAM h... ALLOW_HOST on|off QUOTE_DIRS d... FORBID regex...)
+# check_layer(NAME DIRS d... ALLOW_AAM h... ALLOW_HOST on|off ALLOW_SUB d... QUOTE_DIRS d...
+#             FORBID regex...)
+# ALLOW_SUB: the <aam/DIR/...> headers of the utility libraries it may use
+# (image, render).
 function(check_layer name)
-  cmake_parse_arguments(L "" "ALLOW_HOST" "DIRS;ALLOW_AAM;QUOTE_DIRS;FORBID" ${ARGN})
+  cmake_parse_arguments(L "" "ALLOW_HOST" "DIRS;ALLOW_AAM;ALLOW_SUB;QUOTE_DIRS;FORBID" ${ARGN})
   set(found "")
   foreach(dir ${L_DIRS})
     file(GLOB_RECURSE sources ${SOURCE_DIR}/${dir}/*.h ${SOURCE_DIR}/${dir}/*.cpp ${SOURCE_DIR}/${dir}/*.def)
@@ -44,6 +53,11 @@ function(check_layer name)
         if(line MATCHES "#[ \t]*include[ \t]*<aam/host/([^>]+)>")
           if(NOT L_ALLOW_HOST)
             list(APPEND found "${rel}: ${name} must not include the host (<aam/host/${CMAKE_MATCH_1}>)")
+          endif()
+        elseif(line MATCHES "#[ \t]*include[ \t]*<aam/([a-z_]+)/[^>]+>")
+          set(sub ${CMAKE_MATCH_1})
+          if(NOT sub IN_LIST L_ALLOW_SUB)
+            list(APPEND found "${rel}: ${name} must not include <aam/${sub}/...>")
           endif()
         elseif(line MATCHES "#[ \t]*include[ \t]*<aam/([^>/]+)>")
           set(h ${CMAKE_MATCH_1})
@@ -85,11 +99,28 @@ check_layer("interop" DIRS libaamio/interop ALLOW_AAM ${core_headers} ${interop_
   FORBID "CGAL/")
 check_layer("host" DIRS host ALLOW_AAM ${core_headers} ${contract_headers} ALLOW_HOST ON
   FORBID "OpenMesh/" "CGAL/")
-check_layer("filters" DIRS filters ALLOW_AAM ${core_headers} ${contract_headers} core_filter_names.h
-  ALLOW_HOST OFF FORBID "OpenMesh/" "CGAL/")
+check_layer("filters" DIRS filters ALLOW_AAM ${core_headers} ${contract_headers} core_filter_names.h raytrace.h
+  ALLOW_HOST OFF ALLOW_SUB image FORBID "OpenMesh/")
 check_layer("measure" DIRS measure ALLOW_AAM ${core_headers} ALLOW_HOST OFF)
+check_layer("raytrace" DIRS raytrace ALLOW_AAM raytrace.h ALLOW_HOST OFF FORBID "OpenMesh/" "CGAL/")
+check_layer("image" DIRS image ALLOW_AAM ${core_headers} ALLOW_HOST OFF ALLOW_SUB image FORBID "OpenMesh/" "CGAL/")
+check_layer("render" DIRS render ALLOW_AAM ${core_headers} raytrace.h ALLOW_HOST OFF ALLOW_SUB image render
+  FORBID "OpenMesh/" "CGAL/")
 check_layer("cli" DIRS cli ALLOW_AAM ${core_headers} ${interop_headers} ${contract_headers} core_filter_names.h
-  ALLOW_HOST ON QUOTE_DIRS ${SOURCE_DIR}/measure FORBID "OpenMesh/" "CGAL/")
+  ALLOW_HOST ON ALLOW_SUB image render QUOTE_DIRS ${SOURCE_DIR}/measure FORBID "OpenMesh/" "CGAL/" "raytrace")
+
+# CGAL in the filters layer: only the baker's chart parameterization.
+file(GLOB_RECURSE filter_sources ${SOURCE_DIR}/filters/*.h ${SOURCE_DIR}/filters/*.cpp)
+foreach(src ${filter_sources})
+  if(src MATCHES "/filters/bake/chart_param.cpp$")
+    continue()
+  endif()
+  file(STRINGS ${src} cgal REGEX "^[ \t]*#[ \t]*include[ \t]*<CGAL/")
+  if(cgal)
+    file(RELATIVE_PATH rel ${SOURCE_DIR} ${src})
+    list(APPEND failures "${rel}: only filters/bake/chart_param.cpp includes CGAL in the filters layer")
+  endif()
+endforeach()
 
 if(failures)
   list(JOIN failures "\n" text)

@@ -1034,8 +1034,8 @@ TEST(Cli, RealFilesConvertToObjWithEveryTriangle) {
 const std::string kTestPlugins = AAM_TEST_PLUGIN_DIR;
 const std::vector<std::string> kCoreOnly = {"AAMOPT_PLUGIN_PATH="};
 const std::vector<std::string> kWithTestPlugins = {"AAMOPT_PLUGIN_PATH=" + kTestPlugins + "/good"};
-const std::vector<std::string> kCoreIds = {"cleanup",  "compact", "normals", "reorder",
-                                           "simplify", "split",   "weld"};
+const std::vector<std::string> kCoreIds = {"bake",    "cleanup",  "compact", "normals",
+                                           "reorder", "simplify", "split",   "weld"};
 
 json filters_json(const std::vector<std::string>& env) {
   Outcome r = run({"filters", "--json"}, env);
@@ -1147,7 +1147,7 @@ TEST(CliFilters, JsonListsTheCoreFiltersWithTheirParameters) {
   }
   ASSERT_EQ(j["plugins"].size(), 1u);
   EXPECT_EQ(j["plugins"][0]["name"], "core");
-  EXPECT_EQ(j["plugins"][0]["filter_count"], 7);
+  EXPECT_EQ(j["plugins"][0]["filter_count"], 8);
   EXPECT_EQ(j["load_messages"], json::array());
   EXPECT_EQ(fs::weakly_canonical(j["directories"][0].get<std::string>()),
             fs::weakly_canonical(aam::testing::binary_dir()));
@@ -1159,7 +1159,7 @@ TEST(CliFilters, HumanListingShowsEveryFilterAndParameter) {
   json j = filters_json(kCoreOnly);
   std::vector<std::string> lines = r.out_lines();
   ASSERT_FALSE(lines.empty());
-  EXPECT_EQ(lines[0].rfind("7 filters from 1 plugin", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[0].rfind("8 filters from 1 plugin", 0), 0u) << lines[0];
   for (const json& f : j["filters"]) {
     const std::string id = f["id"];
     EXPECT_EQ(count_lines_matching(lines, "^" + id + ": .* \\[" + f["category"].get<std::string>() +
@@ -1217,8 +1217,9 @@ TEST(CliFilters, HelpDescribesOneFilter) {
   r = run({"help", "wled"}, kCoreOnly);
   EXPECT_EQ(r.code, 2) << describe(r);
   ASSERT_EQ(r.err_lines().size(), 1u) << describe(r);
-  EXPECT_NE(r.err.find("no filter 'wled' (loaded: cleanup, compact, normals, reorder, simplify, split, weld"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("no filter 'wled' (loaded: bake, cleanup, compact, normals, reorder, simplify, split, weld"),
+      std::string::npos)
       << r.err;
   EXPECT_TRUE(r.out.empty());
   EXPECT_EQ(run({"help"}, kCoreOnly).code, 2);

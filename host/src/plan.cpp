@@ -20,17 +20,57 @@ std::string number_text(double v) {
   return param_value_text(ParamValue{v});
 }
 
+/// Sets `param` of `step` to `value` when the step declares it and leaves
+/// it empty.
+void fill_in(Step& step, std::string_view param, const std::string& value) {
+  if (value.empty()) return;
+  const FilterInfo& info = step.info();
+  if (!info.find_param(param)) return;
+  for (const auto& [name, current] : step.params.values())
+    if (name == param && std::get_if<std::string>(&current) && std::get<std::string>(current).empty()) {
+      step.params.set(info, param, ParamValue{value});
+      return;
+    }
+}
+
+/// `steps` with kOutputNameParam set to `name` and kInputDirectoryParam to
+/// `input_dir` where a step declares them and leaves them empty.
+std::vector<Step> named(std::vector<Step> steps, const std::string& name, const std::string& input_dir) {
+  for (Step& s : steps) {
+    fill_in(s, kOutputNameParam, name);
+    fill_in(s, kInputDirectoryParam, input_dir);
+  }
+  return steps;
+}
+
+/// Adds the files of `runs` to `into`, a later one replacing an earlier one
+/// of the same name.
+void add_files(const std::vector<StepRun>& runs, std::vector<FilterFile>* into) {
+  for (const StepRun& r : runs)
+    for (const FilterFile& f : r.result.files) {
+      auto same =
+          std::find_if(into->begin(), into->end(), [&](const FilterFile& g) { return g.name == f.name; });
+      if (same != into->end())
+        *same = f;
+      else
+        into->push_back(f);
+    }
+}
+
 } // namespace
 
 PlanResult run_plan(Document doc, const Plan& plan, RunObserver* observer) {
   PlanResult result;
-  RunResult run = run_steps(doc, plan.steps, observer);
+  RunResult run = run_steps(doc, named(plan.steps, plan.output_name, plan.input_dir), observer);
   result.steps = std::move(run.steps);
   result.status = run.status;
   if (!result.status.ok()) return result;
+  std::vector<FilterFile> shared;
+  add_files(result.steps, &shared);
   if (!plan.lod) {
     PlanOutput out;
     out.doc = std::move(doc);
+    out.files = std::move(shared);
     result.outputs.push_back(std::move(out));
     return result;
   }
@@ -42,12 +82,17 @@ PlanResult run_plan(Document doc, const Plan& plan, RunObserver* observer) {
     out.level = level;
     out.ratio = chain.ratios[level];
     out.target = lod_target(out.ratio, result.chain_triangles);
+    // note: one ratio writes OUT itself, so its files take OUT's name.
+    const std::string level_name = plan.output_name.empty() || chain.ratios.size() == 1
+                                       ? plan.output_name
+                                       : plan.output_name + "_lod" + std::to_string(level);
     Step reduce;
     if (std::string problem = lod_step(chain.reduce, out.target, doc.triangle_count(), &reduce);
         !problem.empty()) {
       result.status = Status::invalid(problem);
       return result;
     }
+    reduce = named({reduce}, level_name, plan.input_dir).front();
     // Each level from the previous one's reduced document, before the
     // finishing steps.
     RunResult reduced = run_steps(doc, {reduce}, observer);
@@ -63,8 +108,10 @@ PlanResult run_plan(Document doc, const Plan& plan, RunObserver* observer) {
         if (o.name == kLimitOutput)
           if (const std::string* text = std::get_if<std::string>(&o.value)) out.limit = *text;
     out.doc = doc;
-    RunResult finished = run_steps(out.doc, chain.finish, observer);
+    RunResult finished = run_steps(out.doc, named(chain.finish, level_name, plan.input_dir), observer);
     append(out.steps, std::move(finished.steps));
+    out.files = shared;
+    add_files(out.steps, &out.files);
     result.outputs.push_back(std::move(out));
     if (!finished.status.ok()) {
       result.status = finished.status;

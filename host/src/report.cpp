@@ -25,7 +25,8 @@ Json steps_json(const std::vector<StepRun>& steps) {
   return out;
 }
 
-Json file_json(const WriteOptions& w, const Document& doc, const WrittenFile& file) {
+Json file_json(const WriteOptions& w, const PlanOutput& out, const WrittenFile& file) {
+  const Document& doc = out.doc;
   const bool binary = w.encoding == Encoding::Binary;
   Json j{{"file", file.file},
          {"encoding", encoding_name(w.encoding)},
@@ -34,6 +35,10 @@ Json file_json(const WriteOptions& w, const Document& doc, const WrittenFile& fi
          {"bytes", file.bytes}};
   j.update(counts_json(doc));
   j["compare"] = file.compare;
+  Json extra = Json::array();
+  for (size_t i = 0; i < out.files.size() && i < file.extra_files.size(); ++i)
+    extra.push_back(Json{{"file", file.extra_files[i]}, {"bytes", out.files[i].bytes.size()}});
+  j["files"] = std::move(extra);
   return j;
 }
 
@@ -64,7 +69,7 @@ Json report_json(const RunReport& run, const Plan& plan, const PlanResult& resul
       level["missed_target"] = out.missed;
       level["limit"] = out.missed && !out.limit.empty() ? Json(out.limit) : Json(nullptr);
       level["steps"] = steps_json(out.steps);
-      level["output"] = file_json(run.write, out.doc, files[i]);
+      level["output"] = file_json(run.write, out, files[i]);
       levels.push_back(std::move(level));
     }
     report["levels"] = std::move(levels);
@@ -72,7 +77,7 @@ Json report_json(const RunReport& run, const Plan& plan, const PlanResult& resul
     report["levels"] = nullptr;
   }
   report["output"] =
-      result.outputs.size() == 1 ? file_json(run.write, result.outputs[0].doc, files[0]) : Json(nullptr);
+      result.outputs.size() == 1 ? file_json(run.write, result.outputs[0], files[0]) : Json(nullptr);
   return report;
 }
 

@@ -35,6 +35,9 @@ public:
     if (interrupt_requested()) cancelled_ = true;
     return !cancelled_;
   }
+  void phase(std::string_view name, double from, double to, uint64_t units, std::string_view unit) override {
+    if (observer_) observer_->step_phase(name, from, to, units, unit);
+  }
   bool cancelled() const { return cancelled_ || interrupt_requested(); }
 
 private:
@@ -51,6 +54,13 @@ std::string with_id(const std::string& id, const std::string& message) {
 }
 
 } // namespace
+
+bool is_file_name(std::string_view name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  for (char c : name)
+    if (c == '/' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
+  return true;
+}
 
 RunResult run_steps(Document& doc, const std::vector<Step>& steps, RunObserver* observer) {
   RunResult run;
@@ -82,6 +92,11 @@ RunResult run_steps(Document& doc, const std::vector<Step>& steps, RunObserver* 
         result.status =
             Status::invalid(id + ": internal error: the filter left the document invalid (" + problem + ")");
     }
+    if (result.status.ok())
+      for (const FilterFile& f : result.files)
+        if (!is_file_name(f.name))
+          result.status = Status::invalid(id + ": internal error: the filter made a file named '" + f.name +
+                                          "', which is not a plain file name");
     if (!result.status.ok()) result.status.message = with_id(id, result.status.message);
     if (observer) observer->step_finished(i, steps.size(), step, result);
     run.steps.push_back(StepRun{id, step.plugin, step.params, result});

@@ -8,9 +8,9 @@
 
 #include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <csignal>
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/mman.h>
@@ -126,7 +126,8 @@ Status resolve_output(const std::string& path, std::string* target) {
       return Status::success();
     }
     if (!S_ISLNK(st.st_mode))
-      return Status::io(path + ": is " + kind_of(st.st_mode) + (at != path ? " (through a symbolic link)" : "") +
+      return Status::io(path + ": is " + kind_of(st.st_mode) +
+                        (at != path ? " (through a symbolic link)" : "") +
                         "; only a regular file is replaced");
     if (hops >= 40) return Status::io(path + ": too many levels of symbolic links");
     char buf[4096];
@@ -145,7 +146,8 @@ Status resolve_output(const std::string& path, std::string* target) {
 Status check_regular_input(const std::string& path, int fd) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) return Status::io(path + ": cannot read the file: " + std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) return Status::io(path + ": is " + std::string(kind_of(st.st_mode)) + ", not a regular file");
+  if (!S_ISREG(st.st_mode))
+    return Status::io(path + ": is " + std::string(kind_of(st.st_mode)) + ", not a regular file");
   return Status::success();
 }
 

@@ -80,7 +80,11 @@ std::unique_ptr<Scene> Scene::build(const TriangleSoup& soup, std::string* error
   s->triangles_ = nt;
   s->impl_->scene = rtcNewScene(device);
   rtcSetSceneFlags(s->impl_->scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(s->impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  // note: medium (Embree's default, binned SAH) rather than high: the
+  // spatial-split builder of high quality is not guaranteed to build the
+  // same BVH for every thread count (Embree issue #20), and a BVH's shape
+  // decides which of two triangles an exact tie at a shared edge returns.
+  rtcSetSceneBuildQuality(s->impl_->scene, RTC_BUILD_QUALITY_MEDIUM);
   if (nt > 0) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // note: Embree may read 16 bytes past a vertex (SSE loads): the buffer

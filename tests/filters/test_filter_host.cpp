@@ -358,8 +358,8 @@ TEST(PluginLoading, TheBuildRootHoldsExactlyTheCorePlugin) {
   // never land there, or every aamopt run would warn about them.
   Loaded l = load({aam::testing::binary_dir()});
   EXPECT_TRUE(l.messages.empty()) << all_messages(l.messages);
-  EXPECT_EQ(ids(l.registry), (std::vector<std::string>{"cleanup", "compact", "normals", "reorder", "simplify",
-                                                       "split", "weld"}));
+  EXPECT_EQ(ids(l.registry), (std::vector<std::string>{"bake", "cleanup", "compact", "normals", "reorder",
+                                                       "simplify", "split", "weld"}));
   ASSERT_EQ(l.registry.plugins().size(), 1u);
   EXPECT_EQ(l.registry.plugins()[0].name, "core");
   EXPECT_EQ(fs::path(l.registry.plugins()[0].path).filename(), "aamopt_filter_core.so");

@@ -20,6 +20,7 @@ inline constexpr std::string_view kNormals = "normals";
 inline constexpr std::string_view kSplit = "split";
 inline constexpr std::string_view kReorder = "reorder";
 inline constexpr std::string_view kSimplify = "simplify";
+inline constexpr std::string_view kBake = "bake";
 
 namespace weld {
 /// Percentage of the bounding-box diagonal (`optimize --weld=TOL`).
@@ -31,5 +32,26 @@ namespace split {
 /// one normal per vertex).
 inline constexpr std::string_view kUv = "uv";
 } // namespace split
+
+namespace bake {
+/// The parameters `aamopt bake` sets from its flags (the rest it leaves at
+/// their defaults; output_name and input_dir are the host's, filter.h).
+inline constexpr std::string_view kUv = "uv";
+inline constexpr std::string_view kResolution = "resolution";
+inline constexpr std::string_view kTexelSize = "texel_size";
+inline constexpr std::string_view kPadding = "padding";
+inline constexpr std::string_view kChartAngle = "chart_angle";
+inline constexpr std::string_view kSun = "sun";
+inline constexpr std::string_view kPoint = "point";
+inline constexpr std::string_view kSky = "sky";
+inline constexpr std::string_view kLights = "lights";
+inline constexpr std::string_view kAo = "ao";
+inline constexpr std::string_view kAoDistance = "ao_distance";
+inline constexpr std::string_view kBounces = "bounces";
+inline constexpr std::string_view kSamples = "samples";
+inline constexpr std::string_view kDenoise = "denoise";
+inline constexpr std::string_view kExposure = "exposure";
+inline constexpr std::string_view kHdr = "hdr";
+} // namespace bake
 
 } // namespace aam::core_filters

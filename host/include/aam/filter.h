@@ -26,8 +26,9 @@
 
 /// Bumped whenever Filter, FilterInfo, ParamSet, Progress, FilterResult or
 /// aam_plugin_v1 change in a way an already built plugin would not survive.
-/// 2: FilterInfo::outputs, Filter::check.
-#define AAM_FILTER_ABI_VERSION 2
+/// 2: FilterInfo::outputs, Filter::check. 3: FilterResult::files,
+/// Progress::phase.
+#define AAM_FILTER_ABI_VERSION 3
 
 #define AAMIO_VERSION_NUMBER (AAMIO_VERSION_MAJOR * 10000 + AAMIO_VERSION_MINOR * 100 + AAMIO_VERSION_PATCH)
 
@@ -92,6 +93,16 @@ inline constexpr std::string_view kRatioParam = "ratio";
 /// Output, text: why a reducing step stopped well above its target (empty
 /// when it did not); a plan passes it on to the user.
 inline constexpr std::string_view kLimitOutput = "limit";
+/// String: the stem of the file the document will be written to (no
+/// directory, no extension: "scene" for out/scene.aam), after which a filter
+/// that makes files of its own (FilterResult::files) names them. A plan sets
+/// it on every step that declares it and leaves it empty ("", the default)
+/// (plan.h); a filter must still work with it empty (a name of its own).
+inline constexpr std::string_view kOutputNameParam = "output_name";
+/// Path: the directory of the file the document was read from, where the
+/// files it names (a material's texture images) are looked up. A plan sets
+/// it like kOutputNameParam; "" (the default) means: do not read them.
+inline constexpr std::string_view kInputDirectoryParam = "input_dir";
 
 /// The values of a filter's parameters: every parameter of the FilterInfo it
 /// was made for has one (its default unless set). Setting checks the type,
@@ -140,6 +151,14 @@ public:
     (void)fraction;
     return true;
   }
+  /// A phase of the filter's work begins, for people (a bar shows its name
+  /// and rate) and for the caller's timing (a filter itself reads no clock:
+  /// its outputs stay deterministic). `name` is short ("trace"); the phase
+  /// lasts while the fraction goes from `from` to `to` and does `units` of
+  /// `unit` ("texels") evenly over that span; units 0: no count.
+  virtual void phase(std::string_view name, double from, double to, uint64_t units, std::string_view unit) {
+    (void)name, (void)from, (void)to, (void)units, (void)unit;
+  }
 };
 
 /// A named result of a run: counts removed, error reached, ...
@@ -149,10 +168,22 @@ struct FilterOutput {
   OutputValue value;
 };
 
+/// A file a filter makes beside the document it changes (a lightmap page
+/// the document names in a `TS:` block): a plain file name, relative to the
+/// directory the document is written to, and its bytes. The host writes
+/// every file of a run together with the document, all or none, and
+/// refuses a name with a directory in it ('/'), "." or "..", or control
+/// characters.
+struct FilterFile {
+  std::string name;
+  std::string bytes;
+};
+
 struct FilterResult {
   Status status;
   std::vector<FilterOutput> outputs; ///< in a fixed order
   std::string summary;               ///< one line for people: "merged 120 vertices, ..."
+  std::vector<FilterFile> files;     ///< files to write beside the document (usually none)
 
   void add(std::string name, OutputValue value) { outputs.push_back({std::move(name), std::move(value)}); }
 };

@@ -291,6 +291,14 @@ struct FilterDescription {
   std::string_view description;
 };
 
+/// Whether a report carries files to write beside the document: a member
+/// `std::vector<FilterFile> files` (FilterResult::files), which apply()
+/// moves into the result.
+template <class Report, class = void> struct has_files : std::false_type {};
+template <class Report>
+struct has_files<Report, std::void_t<decltype(std::declval<Report&>().files)>>
+    : std::is_same<std::decay_t<decltype(std::declval<Report&>().files)>, std::vector<FilterFile>> {};
+
 /// A Filter made from its function and its two tables: apply() unpacks the
 /// ParamSet into Options, calls `run`, and on success returns the outputs
 /// of the report and the one-line `summary`; check() runs the table's rules.
@@ -323,6 +331,7 @@ public:
     if (!result.status.ok()) return result;
     result.outputs = outputs_.outputs(report);
     result.summary = summary_(options, report);
+    if constexpr (has_files<Report>::value) result.files = std::move(report.files);
     return result;
   }
 

@@ -70,6 +70,17 @@ struct LodChain {
 struct Plan {
   std::vector<Step> steps;
   std::optional<LodChain> lod;
+  /// The stem of the file the result is written to ("scene" for
+  /// out/scene.aam; the levels of a chain of several are "scene_lod0", ...,
+  /// as their files are named): run_plan gives
+  /// it to every step that declares kOutputNameParam and leaves it empty, so
+  /// the files a filter makes (lightmap pages) are named after their
+  /// document. "" leaves those parameters as they are.
+  std::string output_name;
+  /// The directory of the input ("" for the current one is "."): given
+  /// like output_name to every step that declares kInputDirectoryParam and
+  /// leaves it empty. "" leaves those parameters as they are.
+  std::string input_dir;
 };
 
 /// A pipeline file: a plan and how to write what it gives.

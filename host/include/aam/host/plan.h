@@ -38,6 +38,11 @@ struct PlanOutput {
   bool missed = false;
   /// Then, what the reducing step said held it (its kLimitOutput), or "".
   std::string limit;
+  /// The files the steps made for this output (FilterResult::files), to be
+  /// written beside it; a later file of the same name replaces an earlier.
+  /// With a chain, the files the steps before the chain made are in every
+  /// level's list.
+  std::vector<FilterFile> files;
 };
 
 /// True when `triangles` is more than 10 % above `target`: a level that
@@ -60,7 +65,9 @@ struct PlanResult {
 
 /// Runs `plan` on `doc` (taken by value: it becomes the output, or level
 /// 0's input). The observer sees every step, and level_started before each
-/// level of a chain.
+/// level of a chain. Steps that declare kOutputNameParam and leave it empty
+/// get plan.output_name (a level of a chain of several: with "_lod<level>"
+/// appended), and those that declare kInputDirectoryParam plan.input_dir.
 PlanResult run_plan(Document doc, const Plan& plan, RunObserver* observer = nullptr);
 
 /// The "error" output of the reducing step among a level's steps (the

@@ -37,6 +37,9 @@ struct WrittenFile {
   size_t bytes = 0;
   /// The measured distance to IN (`--compare`), or null.
   nlohmann::ordered_json compare;
+  /// The paths the output's filter files (PlanOutput::files) were written
+  /// to, in the same order.
+  std::vector<std::string> extra_files;
 };
 
 /// The whole report. Must: files.size() == result.outputs.size() and the

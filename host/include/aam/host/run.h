@@ -11,6 +11,8 @@
 #include <aam/filter.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <string_view>
 #include <vector>
 
 namespace aam::host {
@@ -29,6 +31,11 @@ public:
   virtual bool step_progress(double fraction) {
     (void)fraction;
     return true;
+  }
+  /// The running step begins a phase of its work (Progress::phase).
+  virtual void step_phase(std::string_view name, double from, double to, uint64_t units,
+                          std::string_view unit) {
+    (void)name, (void)from, (void)to, (void)units, (void)unit;
   }
   /// The step returned (successfully or not).
   virtual void step_finished(size_t index, size_t count, const Step& step, const FilterResult& result) {
@@ -56,11 +63,16 @@ struct RunResult {
   Status status;
 };
 
+/// True for a name a filter may give a file it makes (FilterFile): not
+/// empty, not "." or "..", no '/', no control characters.
+bool is_file_name(std::string_view name);
+
 /// Runs `steps` in order on `doc`, stopping at the first step that does not
 /// succeed. Besides the filter's own status, a step fails when it throws
-/// (the message says so; a filter must not throw) and when it leaves the
+/// (the message says so; a filter must not throw), when it leaves the
 /// document failing check_document (a bug in the filter: the document is
-/// not fit to be written). The run is cancelled (Status::Code::Cancelled)
+/// not fit to be written) and when it names a file it made with something
+/// that is not a plain file name (is_file_name). The run is cancelled (Status::Code::Cancelled)
 /// when the observer's step_progress returns false or interrupt_requested()
 /// becomes true; a filter that does not look at its Progress is stopped
 /// after it returns.
