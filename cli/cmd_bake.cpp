@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 
 namespace aam::cli {
@@ -50,15 +51,19 @@ Json bake_report(Json generic, const std::vector<PhaseTime>& phases) {
   if (outputs.contains("objects") && outputs["objects"].is_string())
     outputs["objects"] = Json::parse(outputs["objects"].get<std::string>(), nullptr, false);
   r["bake"] = std::move(outputs);
+  // Times to the microsecond and rates to the unit: more digits would only
+  // be noise (and make the report harder to read).
+  auto seconds = [](double s) { return std::round(s * 1e6) / 1e6; };
+  auto rate = [](double units, double s) { return s > 0 ? std::round(units / s) : 0.0; };
   Json timing = Json::array();
   double total = 0, tracing = 0;
   for (const PhaseTime& p : phases) {
     if (p.step != core_filters::kBake) continue;
-    Json t{{"phase", p.phase.empty() ? "setup" : p.phase}, {"seconds", p.seconds}};
+    Json t{{"phase", p.phase.empty() ? "setup" : p.phase}, {"seconds", seconds(p.seconds)}};
     if (p.units) {
       t["units"] = p.units;
       t["unit"] = p.unit;
-      t["per_second"] = p.seconds > 0 ? p.units / p.seconds : 0.0;
+      t["per_second"] = rate(double(p.units), p.seconds);
     }
     total += p.seconds;
     if (p.phase == "trace" || p.phase.rfind("bounce", 0) == 0) tracing += p.seconds;
@@ -66,8 +71,8 @@ Json bake_report(Json generic, const std::vector<PhaseTime>& phases) {
   }
   const double rays = r["bake"].value("rays", 0.0);
   r["timing"] = Json{{"note", "times vary from run to run; everything else in this report is deterministic"},
-                     {"seconds", total},
-                     {"rays_per_second", tracing > 0 ? rays / tracing : 0.0},
+                     {"seconds", seconds(total)},
+                     {"rays_per_second", rate(rays, tracing)},
                      {"phases", std::move(timing)}};
   return r;
 }

@@ -168,7 +168,7 @@ Command register_compare(CLI::App& parent) {
   auto options = std::make_shared<CompareOptions>();
   CLI::App* app = parent.add_subcommand(
       "compare", "Measure how far two meshes are apart (Hausdorff, mean, RMS) and their UV stretch.");
-  app->add_option("A", options->a, "The reference mesh (AAM, OBJ, PLY, OFF or STL)")->required();
+  app->add_option("A", options->a, "The reference mesh (AAM, OBJ, PLY, OFF, STL or glTF)")->required();
   app->add_option("B", options->b, "The mesh to measure against it, e.g. a simplification")->required();
   app->add_flag("--json", options->json, "Print JSON instead (shape: docs/cli.md, key \"schema\")");
   app->add_flag("--lenient", options->lenient,

@@ -215,7 +215,7 @@ Command register_render(CLI::App& parent) {
   auto flags = std::make_shared<RenderFlags>();
   CLI::App* app = parent.add_subcommand("render", "Draw a picture of an asset (PNG), with its textures and "
                                                   "lighting maps.");
-  app->add_option("IN", flags->in, "Input file: AAM, OBJ, PLY, OFF or STL, read as what its content is")
+  app->add_option("IN", flags->in, "Input file: AAM, OBJ, PLY, OFF, STL or glTF, read as what its content is")
       ->required();
   app->add_option("-o,--output", flags->out, "The picture: OUT.png (or OUT.hdr: linear RGBE)")->required();
   app->add_option("--size", flags->size, "Picture size WxH in pixels (default 800x600)");

@@ -102,7 +102,7 @@ LoadedAam load_input(const std::string& path, const InputOptions& options) {
     out.path = path;
     Diagnostic d;
     d.file = path;
-    d.expected = "a file aamopt reads (AAM, OBJ, PLY, OFF or STL)";
+    d.expected = "a file aamopt reads (AAM, OBJ, PLY, OFF, STL, glTF)";
     d.found = "none of them (its first bytes match no known format)";
     out.diagnostics.push_back(std::move(d));
     out.exit_code = kExitInvalidInput;
@@ -139,6 +139,7 @@ LoadedAam load_input(const std::string& path, const InputOptions& options) {
     return out;
   }
   out.document = std::move(doc);
+  out.embedded_files = std::move(stats.embedded_files);
   out.exit_code = kExitOk;
   return out;
 }

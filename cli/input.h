@@ -19,6 +19,9 @@ struct LoadedAam {
   std::optional<Document> document;    ///< set when the file parsed without errors
   std::vector<Diagnostic> diagnostics; ///< reader warnings, then the error if any
   int exit_code = 0;                   ///< kExitOk, kExitInvalidInput or kExitIoError
+  /// glTF input: the images it embeds, named as the document's FN fields
+  /// name them (convert writes them beside an AAM OUT).
+  std::vector<GltfSideFile> embedded_files;
 };
 
 /// Reads and parses an AAM file (either encoding, whatever its extension).

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   tune_heap();
   aam::silence_openmesh();
 
-  CLI::App app{"aamopt: read, check, convert and optimize XVR AAM meshes (text and binary).", "aamopt"};
+  CLI::App app{"aamopt: read, check, convert, optimize and light XVR AAM meshes (text and binary).",
+               "aamopt"};
   app.set_version_flag("--version",
                        fmt::format("aamopt {} (aamio {}.{}.{})", AAMOPT_VERSION, AAMIO_VERSION_MAJOR,
                                    AAMIO_VERSION_MINOR, AAMIO_VERSION_PATCH));

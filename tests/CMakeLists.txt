@@ -34,6 +34,7 @@ aam_test(test_openmesh_module SOURCES test_openmesh_module.cpp LIBS aamio_intero
 # its sources (and replaces operator new to catch allocations a count asks for).
 aam_test(test_ply_off_readers SOURCES interop/test_ply_off_readers.cpp LIBS aamio_interop)
 target_include_directories(test_ply_off_readers PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
+aam_test(test_gltf_reader SOURCES test_gltf_reader.cpp LIBS aamio_interop aam_filters draco meshoptimizer nlohmann_json::nlohmann_json)
 aam_test(test_cli SOURCES test_cli.cpp LIBS aamio aam_clitest nlohmann_json::nlohmann_json)
 aam_test(test_cli_files SOURCES test_cli_files.cpp LIBS aam_clitest)
 aam_test(test_cli_hardening SOURCES test_cli_hardening.cpp LIBS aam_clitest nlohmann_json::nlohmann_json)
@@ -81,6 +82,7 @@ set_tests_properties(filters_doc PROPERTIES LABELS filters_doc)
 # The OBJ and STL readers, likewise internal to interop (and OpenMesh's
 # readers, which they replace, for the documents files gave before).
 aam_test(test_obj_stl_readers SOURCES interop/test_obj_stl_readers.cpp LIBS aamio_interop)
+aam_test(test_gltf_writer SOURCES test_gltf_writer.cpp LIBS aamio_interop aam_clitest nlohmann_json::nlohmann_json draco::draco meshoptimizer::meshoptimizer)
 target_include_directories(test_obj_stl_readers PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
 
 # Pictures (image/) and the renderer (render/, and `aamopt render`).
@@ -98,3 +100,30 @@ add_dependencies(test_cli_render aamopt)
 aam_test(test_bake SOURCES filters/test_bake.cpp LIBS aam_filters aam_image TBB::tbb)
 aam_test(test_cli_bake SOURCES test_cli_bake.cpp LIBS aamio aam_image aam_clitest nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_bake aamopt aamopt_filter_core)
+
+# --- The web suite (tests/web, issue 11): aamopt's glTF output as a user sees
+# it. For each AAM file, `aamopt convert` to .glb plain, --draco and
+# --meshopt; the Khronos validator (0 errors, 0 warnings); three.js in
+# headless Chromium (the triangles per object of `aamopt info --json`, a frame
+# that is not blank). Node.js, Chromium and tests/web/node_modules come from
+# scripts/setup.sh; when one is missing these tests fail, never skip.
+# web_selftest checks the tools themselves on files of known content.
+# Outputs and screenshots stay in the build tree (tests/web-out/) to look at.
+find_program(AAM_NODE NAMES node nodejs)
+if(NOT AAM_NODE)
+  set(AAM_NODE node) # not found: the tests fail, saying so
+endif()
+set(AAM_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web)
+add_test(NAME web_selftest COMMAND ${AAM_NODE} ${AAM_WEB_DIR}/selftest.mjs)
+# The bundled files: data/spec (boxes.aam, frames, a character's tracks,
+# sub-materials) and spot.aam, so that something runs without the corpus.
+add_test(NAME web_bundled COMMAND ${AAM_NODE} ${AAM_WEB_DIR}/run_checks.mjs
+  --aamopt $<TARGET_FILE:aamopt> --out ${CMAKE_CURRENT_BINARY_DIR}/web-out/bundled
+  ${PROJECT_SOURCE_DIR}/data/spec ${PROJECT_SOURCE_DIR}/data/samples/spot.aam)
+# Every file of the shared corpus (skips, exit 77, when it is absent).
+add_test(NAME web_real COMMAND ${AAM_NODE} ${AAM_WEB_DIR}/run_checks.mjs
+  --aamopt $<TARGET_FILE:aamopt> --out ${CMAKE_CURRENT_BINARY_DIR}/web-out/real
+  --shared ${AAM_SHARED_DIR})
+set_tests_properties(web_selftest web_bundled web_real PROPERTIES LABELS web TIMEOUT 300)
+set_tests_properties(web_real PROPERTIES SKIP_RETURN_CODE 77)
+# --- end of the web suite

@@ -6,7 +6,8 @@
 #
 #   layer              may include (besides the C++ and system headers)
 #   libaamio core      its own headers
-#   libaamio/interop   libaamio core, OpenMesh
+#   libaamio/interop   libaamio core, OpenMesh; for glTF: Draco,
+#                      meshoptimizer, nlohmann-json
 #   host               libaamio core
 #   filters            libaamio core, the filter contract (aam/filter.h,
 #                      aam/filter_binding.h), aam/core_filter_names.h,
@@ -27,7 +28,7 @@
 cmake_minimum_required(VERSION 3.20)
 
 set(core_headers aamio.h document.h diagnostics.h queries.h hash.h)
-set(interop_headers openmesh.h mesh_formats.h mesh_files.h)
+set(interop_headers openmesh.h mesh_formats.h mesh_files.h gltf.h)
 set(contract_headers filter.h filter_binding.h)
 
 set(failures "")

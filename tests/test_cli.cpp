@@ -1004,7 +1004,7 @@ TEST(Cli, InvalidMeshFilesExitOne) {
   write_file(dir / "quad.txt", "just some words\n");
   Outcome r = run({"convert", dir / "quad.txt", dir / "o.aam"});
   EXPECT_EQ(r.code, 1) << describe(r);
-  EXPECT_NE(r.err.find("expected a file aamopt reads (AAM, OBJ, PLY, OFF or STL)"), std::string::npos)
+  EXPECT_NE(r.err.find("expected a file aamopt reads (AAM, OBJ, PLY, OFF, STL, glTF)"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir / "o.aam"));
 }

@@ -48,6 +48,8 @@ bool starts_with(std::string_view s, std::string_view prefix) {
 
 std::optional<Format> sniff_format(std::string_view head, uint64_t file_size) {
   if (starts_with(head, "\xEF\xBB\xBF")) head.remove_prefix(3);
+  // glb: the magic and container version 2 (little-endian).
+  if (starts_with(head, std::string_view("glTF\x02\0\0\0", 8))) return Format::Glb;
   if (starts_with(head, "ply\n") || starts_with(head, "ply\r")) return Format::Ply;
   // Binary STL: an 80-byte header and a count that gives the file's size
   // exactly (checked before "solid", which binary headers often start with).
@@ -55,6 +57,21 @@ std::optional<Format> sniff_format(std::string_view head, uint64_t file_size) {
     uint32_t count = 0;
     std::memcpy(&count, head.data() + 80, 4);
     if (84 + 50 * uint64_t(count) == file_size) return Format::Stl;
+  }
+  // glTF JSON: an object whose first key is one of glTF's top-level
+  // properties, or whose first bytes hold the required "asset" (no other
+  // format here starts with `{`).
+  if (size_t i = head.find_first_not_of(" \t\r\n"); i != std::string_view::npos && head[i] == '{') {
+    if (head.find("\"asset\"") != std::string_view::npos) return Format::Gltf;
+    const size_t q = head.find_first_not_of(" \t\r\n", i + 1);
+    const size_t end = q == std::string_view::npos ? q : head.find('"', q + 1);
+    if (end != std::string_view::npos && head[q] == '"') {
+      const std::string_view key = head.substr(q + 1, end - q - 1);
+      for (const char* k : {"accessors", "animations", "buffers", "bufferViews", "cameras", "extensions",
+                            "extensionsUsed", "extensionsRequired", "extras", "images", "materials", "meshes",
+                            "nodes", "samplers", "scene", "scenes", "skins", "textures"})
+        if (key == k) return Format::Gltf;
+    }
   }
   const std::string_view word = first_word(head);
   if (word == "BINARY" || word == "MATERIALS" || starts_with(word, "AAM_")) return Format::Aam;

@@ -8,6 +8,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include <aam/aamio.h>
+#include <aam/gltf.h>
 #include <aam/mesh_files.h>
 #include <aam/openmesh.h>
 
@@ -48,6 +49,25 @@ std::string not_per_vertex(const Document& doc) {
   return {};
 }
 
+/// glTF: the file and, with a drc_directory, one .drc per object there,
+/// all written together or none.
+Status write_gltf_file(const Document& doc, const std::string& path, Format format,
+                       const MeshWriteOptions& write) {
+  GltfWriteOptions options = write.gltf;
+  options.binary = format == Format::Glb;
+  std::string bytes;
+  std::vector<GltfSideFile> drc;
+  const bool want_drc = !write.drc_directory.empty();
+  if (want_drc && options.compression != GltfCompression::Draco)
+    return Status::invalid(path + ": .drc files need Draco compression");
+  if (Status s = write_gltf(doc, options, &bytes, want_drc ? &drc : nullptr, write.notes); !s.ok())
+    return Status{s.code, path + ": " + s.message};
+  std::vector<FileToWrite> files{{path, bytes}};
+  for (const GltfSideFile& f : drc)
+    files.push_back({(std::filesystem::path(write.drc_directory) / f.name).string(), f.bytes});
+  return write_files_atomic(files);
+}
+
 std::string extension_of(Format format) {
   return std::string(".") + format_key(format);
 }
@@ -85,6 +105,12 @@ Status read_mesh_file(const std::string& path, Format format, const std::string&
     };
     return interop::read_obj(*bytes, path, object_name, doc, stats, options, load);
   }
+  case Format::Glb:
+  case Format::Gltf: {
+    GltfReadOptions read;
+    read.path = path;
+    return read_gltf(*bytes, read, doc, stats ? &stats->embedded_files : nullptr);
+  }
   case Format::Aam: break;
   }
   return Status::unsupported(path + ": not a mesh format read here");
@@ -96,6 +122,7 @@ Status write_mesh_file(const Document& doc, const std::string& path, Format form
   if (normals && !has_all_normals(doc))
     return Status::invalid(path + ": writing normals needs them on every triangle (run the normals filter)");
   if (format == Format::Obj) return write_bytes_atomic(path, interop::obj_text(doc, normals));
+  if (format == Format::Glb || format == Format::Gltf) return write_gltf_file(doc, path, format, write);
   if (normals)
     if (std::string where = not_per_vertex(doc); !where.empty())
       return Status::invalid(path + ": PLY stores one normal per vertex, but " + where +

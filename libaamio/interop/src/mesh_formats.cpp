@@ -19,6 +19,8 @@ std::optional<Format> format_from_path(const std::string& path) {
   if (ext == "ply") return Format::Ply;
   if (ext == "off") return Format::Off;
   if (ext == "stl") return Format::Stl;
+  if (ext == "glb") return Format::Glb;
+  if (ext == "gltf") return Format::Gltf;
   return std::nullopt;
 }
 
@@ -29,6 +31,8 @@ const char* format_name(Format format) {
   case Format::Ply: return "PLY";
   case Format::Off: return "OFF";
   case Format::Stl: return "STL";
+  case Format::Glb: return "glTF binary";
+  case Format::Gltf: return "glTF";
   }
   return "?";
 }
@@ -40,12 +44,14 @@ const char* format_key(Format format) {
   case Format::Ply: return "ply";
   case Format::Off: return "off";
   case Format::Stl: return "stl";
+  case Format::Glb: return "glb";
+  case Format::Gltf: return "gltf";
   }
   return "aam";
 }
 
 const char* known_extensions() {
-  return "an .aam, .obj, .ply, .off or .stl extension (any case)";
+  return "an .aam, .obj, .ply, .off, .stl, .glb or .gltf extension (any case)";
 }
 
 bool format_has_binary(Format format) {
@@ -53,7 +59,7 @@ bool format_has_binary(Format format) {
 }
 
 bool format_has_normals(Format format) {
-  return format == Format::Obj || format == Format::Ply;
+  return format == Format::Obj || format == Format::Ply || format == Format::Glb || format == Format::Gltf;
 }
 
 namespace {
@@ -64,9 +70,33 @@ std::string counted(size_t n, const char* one, const char* many) {
 
 } // namespace
 
+/// What glTF output drops (docs/gltf.md): what the writer does not map yet
+/// and what glTF has no place for.
+std::vector<std::string> gltf_losses(const Document& doc) {
+  std::vector<std::string> lost;
+  size_t tracks = 0, colored = 0, transforms = 0;
+  for (const Object& o : doc.objects) {
+    tracks += o.tracks.size();
+    colored += o.colors.has_value();
+    transforms += o.transform.has_value() || o.pivot.has_value();
+  }
+  // note: Full frames go out as morph targets (with a STEP animation).
+  if (doc.frame_labels.size() > 1 && doc.animation_mode != AnimationMode::Full)
+    lost.push_back("frames 1.." + std::to_string(doc.frame_labels.size() - 1));
+  if (tracks > 0) lost.push_back(counted(tracks, "animation track", "animation tracks"));
+  if (transforms > 0)
+    lost.push_back(counted(transforms, "object's TM/pivot", "objects' TM/pivot") +
+                   " as transforms (positions kept as stored; the values go to node extras)");
+  if (colored > 0) lost.push_back("vertex colours (C_List)");
+  if (material_count(doc) > 0)
+    lost.push_back("material fields glTF has no place for (Am, Sp, texture tiling and offsets)");
+  return lost;
+}
+
 std::vector<std::string> conversion_losses(const Document& doc, Format format) {
   std::vector<std::string> lost;
   if (format == Format::Aam) return lost;
+  if (format == Format::Glb || format == Format::Gltf) return gltf_losses(doc);
 
   const size_t materials = material_count(doc);
   const std::array<bool, 2> uv = uv_layers_used(doc);

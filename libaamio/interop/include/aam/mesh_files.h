@@ -1,5 +1,5 @@
-// aamio interop — reading and writing OBJ, PLY, OFF and STL files as AAM
-// documents (AAM itself: aamio.h).
+// aamio interop — reading and writing OBJ, PLY, OFF, STL and glTF files as
+// AAM documents (AAM itself: aamio.h; glTF's own API: gltf.h).
 //
 // Readers give a document (OBJ: its objects, groups and materials; the
 // others one object named after the caller's choice); writers take frame 0
@@ -11,6 +11,7 @@
 
 #include <aam/diagnostics.h>
 #include <aam/document.h>
+#include <aam/gltf.h>
 #include <aam/mesh_formats.h>
 
 #include <cstddef>
@@ -58,6 +59,10 @@ struct MeshReadStats {
   size_t lines = 0;           ///< OBJ `l` (polyline) records: skipped
   size_t points = 0;          ///< OBJ `p` (point) records: skipped
   size_t unused_vertices = 0; ///< OBJ `v` lines no face uses: in no object's V_List
+  /// glTF: the images the file embeds (a bufferView or a data: URI), under
+  /// the file names the document's FN fields now give them, for the caller
+  /// to write beside its output.
+  std::vector<GltfSideFile> embedded_files;
   /// OBJ lines of other kinds skipped (see read_mesh_file); the first of
   /// each kind is named in `warnings`.
   size_t other_statements = 0;
@@ -199,6 +204,15 @@ struct MeshWriteOptions {
   /// normal per vertex, so it must: every corner's normal index equals its
   /// vertex index (the split filter with uv=false makes that so).
   bool normals = false;
+  /// glTF (.glb, .gltf): compression, quantization bits, fallback,
+  /// generator version (`binary` follows the format); see gltf.h.
+  GltfWriteOptions gltf;
+  /// glTF with Draco: also one .drc per object in this directory (written
+  /// with the output, all or none); empty: none.
+  std::string drc_directory;
+  /// glTF: what the writer left out (textures it could not embed), one line
+  /// each, added here when not null.
+  std::vector<std::string>* notes = nullptr;
 };
 
 /// Writes frame 0 of every object as one mesh: positions as stored (no TM
