@@ -5,6 +5,7 @@
 #   fuzz_ply_off    the PLY and OFF readers (interop)     corpus_mesh/
 #   fuzz_obj_stl    the OBJ (and MTL) and STL readers     corpus_mesh/
 #   fuzz_pipeline   pipeline files and ID:key=value steps corpus_pipeline/
+#   fuzz_gltf       the glTF reader (GLB, .gltf, Draco, meshopt) corpus_gltf/
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "AAM_FUZZ needs clang's libFuzzer: configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
@@ -34,6 +35,7 @@ aam_fuzz_target(fuzz_reader aamio)
 aam_fuzz_target(fuzz_ply_off aamio_interop)
 aam_fuzz_target(fuzz_obj_stl aamio_interop)
 aam_fuzz_target(fuzz_pipeline aam_host aam_filters)
+aam_fuzz_target(fuzz_gltf aamio_interop)
 # The mesh readers are internal to interop: their targets reach into its sources.
 target_include_directories(fuzz_ply_off PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
 target_include_directories(fuzz_obj_stl PRIVATE ${PROJECT_SOURCE_DIR}/libaamio/interop/src)
@@ -51,7 +53,8 @@ add_test(NAME fuzz_replay_corpus
           -P ${CMAKE_CURRENT_SOURCE_DIR}/replay.cmake)
 set_tests_properties(fuzz_replay_corpus PROPERTIES LABELS fuzz TIMEOUT 600)
 
-foreach(pair "fuzz_ply_off|corpus_mesh" "fuzz_obj_stl|corpus_mesh" "fuzz_pipeline|corpus_pipeline")
+foreach(pair "fuzz_ply_off|corpus_mesh" "fuzz_obj_stl|corpus_mesh" "fuzz_pipeline|corpus_pipeline"
+             "fuzz_gltf|corpus_gltf")
   string(REPLACE "|" ";" parts "${pair}")
   list(GET parts 0 target)
   list(GET parts 1 corpus)

@@ -36,7 +36,7 @@ if [ ! -f "$build/build.ninja" ]; then
     -DCMAKE_CXX_COMPILER=clang++ -DAAM_FUZZ=ON -DAAM_BUILD_TESTS=OFF -DAAM_BUILD_BENCH=OFF \
     "-DAAM_SHARED_DIR=$shared" >/dev/null
 fi
-cmake --build "$build" --parallel "$jobs" --target fuzz_reader fuzz_ply_off fuzz_obj_stl fuzz_pipeline
+cmake --build "$build" --parallel "$jobs" --target fuzz_reader fuzz_ply_off fuzz_obj_stl fuzz_pipeline fuzz_gltf
 
 echo "fuzz: replaying the corpus under ASan+UBSan" >&2
 # note: the test lives in the fuzz/ subdirectory, which calls enable_testing()
@@ -84,11 +84,12 @@ fuzz_one() {
 
 aam_seeds=("$root/fuzz/corpus")
 if [ -d "$shared/data/aam-real" ]; then aam_seeds+=("$shared/data/aam-real"); fi
-share=$(((seconds - seconds / 2) / 3))
+share=$(((seconds - seconds / 2) / 4))
 fuzz_one fuzz_reader $((seconds / 2)) "$root/fuzz/aam.dict" "${aam_seeds[@]}"
 if [ "$share" -gt 0 ]; then
   fuzz_one fuzz_ply_off "$share" "" "$root/fuzz/corpus_mesh"
   fuzz_one fuzz_obj_stl "$share" "" "$root/fuzz/corpus_mesh"
   fuzz_one fuzz_pipeline "$share" "" "$root/fuzz/corpus_pipeline"
+  fuzz_one fuzz_gltf "$share" "" "$root/fuzz/corpus_gltf"
 fi
 echo "fuzz: no findings in ${seconds}s" >&2

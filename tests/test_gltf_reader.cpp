@@ -551,6 +551,22 @@ TEST(GltfReader, Draco) {
     EXPECT_TRUE(found);
   }
 
+  // A header claiming more faces and points than the stream could hold
+  // (2^28 each in a stream of a few dozen bytes) is refused before Draco's
+  // decoder sizes its tables by them. Edgebreaker (method 1), bitstream 2.2:
+  // the 11-byte header, the traversal type, then num_encoded_vertices and
+  // num_faces as LEB128 varints.
+  ASSERT_EQ(stream.substr(0, 5), "DRACO");
+  ASSERT_EQ(int(stream[8]), 1);
+  size_t at = 12;
+  for (int n = 0; n < 2; ++n)
+    while (uint8_t(stream[at++]) & 0x80) {
+    }
+  const std::string huge = std::string("\x80\x80\x80\x80\x01", 5); // 2^28
+  Read rh = read(glb(json, stream.substr(0, 12) + huge + huge + stream.substr(at)));
+  EXPECT_EQ(rh.status.code, Status::Code::InvalidInput);
+  EXPECT_NE(rh.status.message.find("claims 268435456 faces"), std::string::npos) << rh.status.message;
+
   // Corrupted streams: an error naming the bufferView, never a crash.
   std::string bad = stream;
   bad[0] = 'X'; // the "DRACO" magic

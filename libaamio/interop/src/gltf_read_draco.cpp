@@ -6,6 +6,8 @@
 #include <draco/mesh/mesh.h>
 
 #include <limits>
+#include <string>
+#include <string_view>
 
 namespace aam::gltf_read {
 
@@ -25,6 +27,58 @@ double normalizer(draco::DataType t) {
   }
 }
 
+/// A varUI32 of the Draco bitstream (LEB128, at most 5 bytes) at `*at`.
+bool read_var_u32(std::string_view bytes, size_t* at, uint64_t* out) {
+  uint64_t value = 0;
+  for (int shift = 0; shift < 35; shift += 7) {
+    if (*at >= bytes.size()) return false;
+    const uint8_t b = uint8_t(bytes[(*at)++]);
+    value |= uint64_t(b & 0x7F) << shift;
+    if (!(b & 0x80)) {
+      *out = value;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The largest face or point count a Draco stream may claim per byte. Draco's
+/// decoder sizes its tables by the counts in the stream's header before
+/// reading the data they describe, so a few bytes claiming millions of faces
+/// would cost hundreds of MB; the counts are checked here first. Real streams
+/// hold well under 1 face per byte (the bunny at 14 bits: 0.55); 64 leaves
+/// room for the most regular meshes and still bounds the decoder's memory by
+/// the input's size.
+constexpr uint64_t kDracoCountsPerByte = 64;
+
+/// "" when the header's counts (Draco bitstream 2.2: the sequential
+/// num_faces, num_points; Edgebreaker's num_encoded_vertices, num_faces)
+/// fit the stream by kDracoCountsPerByte, else the problem. Streams with
+/// metadata (their counts come after it) and of other versions are left to
+/// the decoder.
+std::string check_draco_counts(std::string_view bytes) {
+  if (bytes.size() < 11 || bytes.compare(0, 5, "DRACO") != 0) return {};
+  const uint8_t major = uint8_t(bytes[5]), minor = uint8_t(bytes[6]), type = uint8_t(bytes[7]),
+                method = uint8_t(bytes[8]);
+  const uint16_t flags = uint16_t(uint8_t(bytes[9]) | uint8_t(bytes[10]) << 8);
+  if (major != 2 || minor != 2 || type != 1 || (flags & 0x8000)) return {};
+  size_t at = 11;
+  uint64_t a = 0, b = 0;
+  if (method == 0) { // sequential: num_faces, num_points
+    if (!read_var_u32(bytes, &at, &a) || !read_var_u32(bytes, &at, &b)) return {};
+  } else if (method == 1) { // Edgebreaker: traversal type, num_encoded_vertices, num_faces
+    ++at;
+    if (!read_var_u32(bytes, &at, &b) || !read_var_u32(bytes, &at, &a)) return {};
+  } else {
+    return {};
+  }
+  const uint64_t limit = kDracoCountsPerByte * bytes.size();
+  if (a > limit || b > limit)
+    return "its header claims " + std::to_string(a) + " faces and " + std::to_string(b) +
+           " points, more than " + std::to_string(kDracoCountsPerByte) + " per byte of the stream";
+  return {};
+}
+
 } // namespace
 
 DracoPrimitive decode_draco(const Where& w, BufferData& data, const Json& root, const Json& ext,
@@ -40,6 +94,8 @@ DracoPrimitive decode_draco(const Where& w, BufferData& data, const Json& root, 
   const std::string where = "bufferViews[" + std::to_string(v) + "] (" + std::to_string(bytes.size()) +
                             " bytes at byte " + std::to_string(view_offset) + " of its buffer)";
 
+  if (std::string problem = check_draco_counts(bytes); !problem.empty())
+    w.fail(path + ": the Draco stream in " + where + ": " + problem);
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data(), bytes.size());
   draco::Decoder decoder;

@@ -29,6 +29,20 @@ int add_attribute(draco::Mesh& mesh, draco::GeometryAttribute::Type type, draco:
   return int(attribute->unique_id());
 }
 
+/// True when a triangle has two corners at the same position. Draco drops
+/// such triangles once equal positions are merged; they draw nothing, but
+/// the way back must find every triangle.
+bool has_collapsed_triangle(const std::vector<const Primitive*>& primitives) {
+  for (const Primitive* p : primitives)
+    for (size_t i = 0; i < p->indices.size(); i += 3)
+      for (int a = 0; a < 3; ++a) {
+        const float* u = &p->position[3 * size_t(p->indices[i + a])];
+        const float* v = &p->position[3 * size_t(p->indices[i + (a + 1) % 3])];
+        if (u[0] == v[0] && u[1] == v[1] && u[2] == v[2]) return true;
+      }
+  return false;
+}
+
 } // namespace
 
 Status draco_encode(const std::vector<const Primitive*>& primitives, const GltfBits& bits, bool keep_order,
@@ -64,7 +78,21 @@ Status draco_encode(const std::vector<const Primitive*>& primitives, const GltfB
   out->attributes["_AAM_GROUP"] =
       add_attribute(mesh, GA::GENERIC, draco::DT_UINT16, 1, primitives, &Primitive::group);
 
+  if (!keep_order && !has_collapsed_triangle(primitives)) {
+    // Points are the primitive's split vertices, one value each; merging
+    // equal values (positions first) lets Edgebreaker see the surface
+    // connected across UV and normal seams, and points equal in every
+    // attribute become one. The sequential encoding (the fallback's
+    // order) must keep the points as they are, and so must a primitive
+    // with a collapsed triangle, which the merge would drop.
+    mesh.DeduplicateAttributeValues();
+    mesh.DeduplicatePointIds();
+  }
   draco::Encoder encoder;
+  // Speed 3 for both, what Draco's own transcoder uses by default
+  // (compression level 7): smaller streams than the library's default 5 for
+  // a slower encode, and the decoders everyone has read them.
+  encoder.SetSpeedOptions(3, 3);
   encoder.SetAttributeQuantization(GA::POSITION, bits.position);
   encoder.SetAttributeQuantization(GA::NORMAL, bits.normal);
   encoder.SetAttributeQuantization(GA::TEX_COORD, bits.uv);
