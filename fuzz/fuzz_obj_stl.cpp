@@ -23,15 +23,7 @@
 
 #include <aam/aamio.h>
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define AAM_FUZZ_COUNT_ALLOCATIONS 1
-#include <sanitizer/allocator_interface.h>
-#endif
-#endif
-#ifndef AAM_FUZZ_COUNT_ALLOCATIONS
-#define AAM_FUZZ_COUNT_ALLOCATIONS 0
-#endif
+#include "allocation_tracking.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -44,24 +36,6 @@
 #include <unordered_set>
 
 namespace {
-
-// Bytes allocated minus bytes freed while a reader runs, and the peak.
-// note: libFuzzer runs inputs on one thread, so plain globals suffice.
-bool g_tracking = false;
-int64_t g_live = 0;
-int64_t g_peak = 0;
-
-#if AAM_FUZZ_COUNT_ALLOCATIONS
-void malloc_hook(const volatile void*, size_t size) {
-  if (!g_tracking) return;
-  g_live += static_cast<int64_t>(size);
-  g_peak = std::max(g_peak, g_live);
-}
-void free_hook(const volatile void* ptr) {
-  if (!g_tracking || !ptr) return;
-  g_live -= static_cast<int64_t>(__sanitizer_get_allocated_size(const_cast<const void*>(ptr)));
-}
-#endif
 
 // The densest OBJ input: a polygon `f 1 2 3 2 3 2 ...` gives a triangle per
 // 2 bytes, each held as 40 bytes of corners while parsing, then 16 + 12 +
@@ -142,9 +116,7 @@ void check(const char* name, const char* file, bool lenient, std::string_view by
 } // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-#if AAM_FUZZ_COUNT_ALLOCATIONS
-  __sanitizer_install_malloc_and_free_hooks(malloc_hook, free_hook);
-#endif
+  install_allocation_hooks();
   return 0;
 }
 

@@ -19,18 +19,7 @@
 // a crash with the input saved.
 #include <aam/aamio.h>
 
-// The allocation accounting needs ASan's allocator (its hooks and
-// __sanitizer_get_allocated_size); other builds of this file, e.g. for a
-// coverage report, skip it.
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define AAM_FUZZ_COUNT_ALLOCATIONS 1
-#include <sanitizer/allocator_interface.h>
-#endif
-#endif
-#ifndef AAM_FUZZ_COUNT_ALLOCATIONS
-#define AAM_FUZZ_COUNT_ALLOCATIONS 0
-#endif
+#include "allocation_tracking.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -46,27 +35,6 @@
 namespace {
 
 // ---- allocation accounting -------------------------------------------------
-
-// Bytes allocated minus bytes freed since tracking started, and its peak.
-// Signed: blocks allocated before tracking may be freed during it.
-// note: libFuzzer runs inputs on one thread, and the hooks only count while
-// `g_tracking` is set, so plain globals suffice.
-bool g_tracking = false;
-int64_t g_live = 0;
-int64_t g_peak = 0;
-
-#if AAM_FUZZ_COUNT_ALLOCATIONS
-void malloc_hook(const volatile void*, size_t size) {
-  if (!g_tracking) return;
-  g_live += static_cast<int64_t>(size);
-  g_peak = std::max(g_peak, g_live);
-}
-
-void free_hook(const volatile void* ptr) {
-  if (!g_tracking || !ptr) return;
-  g_live -= static_cast<int64_t>(__sanitizer_get_allocated_size(const_cast<const void*>(ptr)));
-}
-#endif
 
 // The reader promises "no input can make the reader allocate more than a
 // small multiple of its size". A Material is several hundred bytes but can
@@ -231,9 +199,7 @@ void check_round_trips(const aam::Document& doc, size_t variant) {
 } // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-#if AAM_FUZZ_COUNT_ALLOCATIONS
-  __sanitizer_install_malloc_and_free_hooks(malloc_hook, free_hook);
-#endif
+  install_allocation_hooks();
   // libFuzzer never passes a null pointer, but callers may: an empty
   // std::string_view{} has data() == nullptr. Checked once per process.
   aam::ReadResult empty = aam::read_memory(std::string_view());

@@ -16,6 +16,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include "obj_reader.h"
+#include "plain_mesh.h"
 #include "stl_reader.h"
 #include "test_paths.h"
 
@@ -110,37 +111,8 @@ Result stl(const std::string& bytes, const std::string& name = "t.stl") {
   return r;
 }
 
-Triangle tri(uint32_t a, uint32_t b, uint32_t c, uint32_t smoothing = 0) {
-  Triangle t;
-  t.v = {a, b, c};
-  t.smoothing = smoothing;
-  return t;
-}
-
-/// The single-object document of a plain file: header Mesh, no SmGEnabled,
-/// one object "mesh" (id 0, parent -1, MatID -1), one group 0.
-Document expected(std::vector<Vec3> positions, std::vector<Triangle> triangles,
-                  std::vector<Vec2> tex_coords = {}, std::vector<TexTriangle> tex = {}) {
-  Document d;
-  d.header = Header::Mesh;
-  d.smoothing_groups_enabled = false;
-  Object o;
-  o.id = 0;
-  o.name = "mesh";
-  o.parent = -1;
-  o.material_id = -1;
-  o.positions = std::move(positions);
-  o.tex_coords = std::move(tex_coords);
-  Group g;
-  g.id = 0;
-  g.triangles = std::move(triangles);
-  g.tex[0] = std::move(tex);
-  o.groups.push_back(std::move(g));
-  d.objects.push_back(std::move(o));
-  return d;
-}
-
-#define EXPECT_DOC(actual, wanted) EXPECT_EQ(first_difference(actual, wanted), "")
+using plain_mesh::expected;
+using plain_mesh::tri;
 
 /// The document without what AAM files do not store (normals), as it reads
 /// back from AAM text.

@@ -5,6 +5,7 @@
 // any allocation, messages with locations, no hang, no throw), and the real
 // scans of the shared corpus (skipped when it is absent).
 #include "off_reader.h"
+#include "plain_mesh.h"
 #include "ply_reader.h"
 #include "test_paths.h"
 
@@ -82,36 +83,8 @@ Result off(const std::string& bytes, const std::string& name = "t.off", bool len
   return r;
 }
 
-Triangle tri(uint32_t a, uint32_t b, uint32_t c) {
-  Triangle t;
-  t.v = {a, b, c};
-  return t;
-}
-
-/// The document both readers promise: header Mesh, no SmGEnabled, one
-/// object "mesh" (id 0, parent -1, MatID -1), one group 0.
-Document expected(std::vector<Vec3> positions, std::vector<Triangle> triangles,
-                  std::vector<Vec2> tex_coords = {}, std::vector<TexTriangle> tex = {}) {
-  Document d;
-  d.header = Header::Mesh;
-  d.smoothing_groups_enabled = false;
-  Object o;
-  o.id = 0;
-  o.name = "mesh";
-  o.parent = -1;
-  o.material_id = -1;
-  o.positions = std::move(positions);
-  o.tex_coords = std::move(tex_coords);
-  Group g;
-  g.id = 0;
-  g.triangles = std::move(triangles);
-  g.tex[0] = std::move(tex);
-  o.groups.push_back(std::move(g));
-  d.objects.push_back(std::move(o));
-  return d;
-}
-
-#define EXPECT_DOC(actual, wanted) EXPECT_EQ(first_difference(actual, wanted), "")
+using plain_mesh::expected;
+using plain_mesh::tri;
 
 // A description of a PLY file, written in any of the three encodings, so
 // one mesh checks them all.

@@ -16,6 +16,20 @@ size_t Buffers::append(const std::string& bytes) {
   return offset;
 }
 
+void Buffers::compressed(json* view, const std::string& packed, size_t stride, size_t count, const char* mode,
+                         const char* filter, size_t decoded_size) {
+  json ext{
+      {"buffer", 0}, {"byteLength", packed.size()}, {"byteStride", stride}, {"count", count}, {"mode", mode}};
+  if (filter) ext["filter"] = filter;
+  ext["byteOffset"] = append(packed);
+  // The view itself lies in the fallback buffer, which holds no data.
+  fallback_length_ = (fallback_length_ + 3) & ~size_t(3);
+  (*view)["buffer"] = 1;
+  (*view)["byteOffset"] = fallback_length_;
+  fallback_length_ += decoded_size;
+  (*view)["extensions"]["EXT_meshopt_compression"] = ext;
+}
+
 int Buffers::add_vertex_view(const std::string& bytes, size_t count, size_t stride, const char* filter,
                              const std::string* filtered) {
   json view;
@@ -27,18 +41,8 @@ int Buffers::add_vertex_view(const std::string& bytes, size_t count, size_t stri
     std::string packed(meshopt_encodeVertexBufferBound(count, stride), '\0');
     packed.resize(meshopt_encodeVertexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
                                              source.data(), count, stride));
-    json ext{{"buffer", 0},
-             {"byteLength", packed.size()},
-             {"byteStride", stride},
-             {"count", count},
-             {"mode", "ATTRIBUTES"}};
-    if (filter && filtered) ext["filter"] = filter;
-    ext["byteOffset"] = append(packed);
-    fallback_length_ = (fallback_length_ + 3) & ~size_t(3);
-    view["buffer"] = 1;
-    view["byteOffset"] = fallback_length_;
-    fallback_length_ += bytes.size();
-    view["extensions"]["EXT_meshopt_compression"] = ext;
+    compressed(&view, packed, stride, count, "ATTRIBUTES", filter && filtered ? filter : nullptr,
+               bytes.size());
   }
   view["byteLength"] = bytes.size();
   view["byteStride"] = stride;
@@ -74,17 +78,7 @@ int Buffers::add_index_view(const std::vector<uint32_t>& indices, bool wide) {
     std::string packed(meshopt_encodeIndexBufferBound(indices.size(), vertices), '\0');
     packed.resize(meshopt_encodeIndexBuffer(reinterpret_cast<unsigned char*>(packed.data()), packed.size(),
                                             indices.data(), indices.size()));
-    json ext{{"buffer", 0},
-             {"byteLength", packed.size()},
-             {"byteStride", size},
-             {"count", indices.size()},
-             {"mode", "TRIANGLES"}};
-    ext["byteOffset"] = append(packed);
-    fallback_length_ = (fallback_length_ + 3) & ~size_t(3);
-    view["buffer"] = 1;
-    view["byteOffset"] = fallback_length_;
-    fallback_length_ += bytes.size();
-    view["extensions"]["EXT_meshopt_compression"] = ext;
+    compressed(&view, packed, size, indices.size(), "TRIANGLES", nullptr, bytes.size());
   }
   view["byteLength"] = bytes.size();
   view["target"] = kElementArrayBuffer;

@@ -52,6 +52,10 @@ public:
 
 private:
   size_t append(const std::string& bytes); ///< at a 4-byte boundary of buffer 0
+  /// Makes `view` an EXT_meshopt_compression view: `packed` (the stream) in
+  /// buffer 0, the view's `decoded_size` bytes in the fallback buffer.
+  void compressed(nlohmann::ordered_json* view, const std::string& packed, size_t stride, size_t count,
+                  const char* mode, const char* filter, size_t decoded_size);
 
   bool meshopt_;
   std::string data_;
